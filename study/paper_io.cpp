@@ -309,12 +309,23 @@ PaperInput read_paper_input(const YamlDocument& doc, const YAML::Node& main) {
       MapReader ar(doc, a, "`adaptivity`");
       in.adaptivity = ar.boolean("enabled", true);
       solver::AdaptivitySettings& as = in.adaptivity_settings;
-      as.interval = static_cast<int>(ar.integer("interval", as.interval));
+      // Integers are range-checked here (a negative count must not wrap round
+      // to a huge unsigned one); the physics limits are validate()'s.
+      const long interval = ar.integer("interval", as.interval);
+      if (interval < 1 || interval > 1'000'000)
+        ar.fail(ar.get("interval"), "`interval` must be a positive number of steps (got " +
+                                        std::to_string(interval) + ")");
+      as.interval = static_cast<int>(interval);
       as.generation = ar.boolean("generation", as.generation);
       as.merger = ar.boolean("merger", as.merger);
       as.generation_stretch = ar.positive("generation_stretch", k::dimensionless, as.generation_stretch);
       as.merge_distance = ar.positive("merge_distance", k::dimensionless, as.merge_distance);
-      as.max_particles = static_cast<std::size_t>(ar.integer("max_particles", static_cast<long>(as.max_particles)));
+      const long cap = ar.integer("max_particles", static_cast<long>(as.max_particles));
+      if (cap < 1)
+        ar.fail(ar.get("max_particles"), "`max_particles` must be a positive particle count (got " +
+                                             std::to_string(cap) + ")");
+      as.max_particles = static_cast<std::size_t>(cap);
+      as.h_over_dx = ar.quantity("h_over_dx", k::dimensionless, as.h_over_dx);
       try {
         as.validate();
       } catch (const solver::AdaptivityParameterError& e) {

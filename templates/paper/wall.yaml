@@ -44,4 +44,12 @@ paper:
     ejecta_min_particles: 3
     check_every: 2 us
   sleep_wall: true                 # the wall is inactive until the debris comes near (exact)
-  adaptivity: true                 # particle generation and merger (section 2.5, steps 5-6)
+  adaptivity:                      # particle generation and merger (section 2.5, steps 5-6; docs/adaptivity.md)
+    enabled: true                  # `adaptivity: false` (or enabled: false) turns it off
+    interval: 10                   # steps between checks
+    generation: true
+    merger: true
+    generation_stretch: 2.0        # split an element edge longer than this × the lattice spacing (> sqrt 2)
+    merge_distance: 0.3            # merge same-layer particles closer than this × the spacing (< stretch / 2)
+    max_particles: 4000000         # generation stops here, with a warning
+    h_over_dx: 0                   # of new particles; 0: each layer's own

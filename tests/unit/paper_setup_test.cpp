@@ -524,3 +524,74 @@ TEST(PaperCli, ResultCarriesTheWallKeys) {
   EXPECT_EQ(json2.find("\"outcome\""), std::string::npos);
   EXPECT_NE(json2.find("\"wall_type\": \"none\""), std::string::npos);
 }
+
+namespace {
+
+// 1-based line of the first line of templates/paper/wall.yaml that contains `text`.
+int template_line_of(const std::string& text) {
+  std::ifstream in(kWallYaml);
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n)
+    if (line.find(text) != std::string::npos) return n;
+  ADD_FAILURE() << "no `" << text << "` in " << kWallYaml;
+  return 0;
+}
+
+}  // namespace
+
+TEST(PaperInput, AdaptivityKeysReachTheSettings) {
+  const auto defaults = paper_input();
+  EXPECT_TRUE(defaults.adaptivity);  // on by default for the paper configuration (issue text, SPEC.md)
+  EXPECT_EQ(defaults.adaptivity_settings.interval, 10);  // section 2.5, step 5: every 10 steps
+  const auto in = paper_input({"adaptivity.interval=20", "adaptivity.generation_stretch=2.5",
+                               "adaptivity.merge_distance=0.2", "adaptivity.max_particles=50000",
+                               "adaptivity.merger=false", "adaptivity.h_over_dx=1.3"});
+  const auto& s = in.adaptivity_settings;
+  EXPECT_EQ(s.interval, 20);
+  EXPECT_DOUBLE_EQ(s.generation_stretch, 2.5);
+  EXPECT_DOUBLE_EQ(s.merge_distance, 0.2);
+  EXPECT_EQ(s.max_particles, 50000u);
+  EXPECT_FALSE(s.merger);
+  EXPECT_TRUE(s.generation);
+  EXPECT_DOUBLE_EQ(s.h_over_dx, 1.3);
+  EXPECT_FALSE(paper_input({"adaptivity.enabled=false"}).adaptivity);
+  EXPECT_FALSE(paper_input({"adaptivity=false"}).adaptivity);  // the scalar form replaces the mapping
+}
+
+TEST(PaperInput, AdaptivityThresholdsThatCannotWorkArePositioned) {
+  struct Case {
+    std::string set, key, fragment;
+  };
+  const std::vector<Case> cases = {
+      // A merge distance above half the generation length merges every new particle back.
+      {"adaptivity.merge_distance=1.5", "merge_distance:", "below half of `generation_stretch`"},
+      {"adaptivity.generation_stretch=1.2", "generation_stretch:", "must exceed sqrt(2)"},
+      {"adaptivity.interval=0", "interval:", "`interval` must be a positive number of steps"},
+      {"adaptivity.interval=-3", "interval:", "`interval` must be a positive number of steps"},
+      {"adaptivity.max_particles=-5", "max_particles:", "`max_particles` must be a positive"},
+      {"adaptivity.h_over_dx=3", "h_over_dx: 0", "`h_over_dx` must be 0"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.set);
+    try {
+      paper_input({c.set});
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), kWallYaml);
+      EXPECT_EQ(e.line(), template_line_of(c.key));  // where the value that --set replaced stands
+      EXPECT_NE(e.message().find(c.fragment), std::string::npos) << e.message();
+      EXPECT_NE(e.message().find("--set " + c.set), std::string::npos) << e.message();
+    }
+  }
+}
+
+TEST(PaperCli, BadAdaptivityExitsTwoAndWritesNothing) {
+  TempDir tmp;
+  const fs::path out = tmp.path / "out";
+  std::string err;
+  EXPECT_EQ(run_whipple("simulate " + kWallYaml + " --set adaptivity.merge_distance=1.2 --out " + out.string(), err),
+            2);
+  EXPECT_NE(err.find("wall.yaml:" + std::to_string(template_line_of("merge_distance:")) + ":"), std::string::npos)
+      << err;
+  EXPECT_FALSE(fs::exists(out));
+}
