@@ -36,6 +36,7 @@ void register_commands(CLI::App& app) {
   register_plan(app);
   register_run(app);
   register_status(app);
+  register_cancel(app);
   register_query(app);
   register_report(app);
 }

@@ -6,7 +6,9 @@
 // submit = sbatch, poll = squeue/sacct, cancel = scancel, adopt = the job id
 // stored as the run's handle) fits the same interface.
 #include <cstdint>
+#include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -37,6 +39,14 @@ class Executor {
   virtual int in_flight() const = 0;
   // Starts a run; returns its handle (a process id, a job id) for the store.
   virtual std::string submit(const RunRequest& r) = 0;
+  // Starts several runs proposed at once; returns their handles in order. A
+  // cluster back end submits them as one job array and, when it throws,
+  // has started none of them; this default starts them one by one.
+  virtual std::vector<std::string> submit_many(const std::vector<RunRequest>& rs) {
+    std::vector<std::string> h;
+    for (const auto& r : rs) h.push_back(submit(r));
+    return h;
+  }
   // Runs that ended since the last call, waiting up to timeout_s for one.
   virtual std::vector<RunCompletion> wait(double timeout_s) = 0;
   virtual void cancel(std::int64_t run_id) = 0;
@@ -68,6 +78,59 @@ struct FakeLaw {
   static double e_max(double v, double m, double hd) { return k * v * v * m / hd; }
   static double e_max_b(const std::string& wall_type, double hr);
 };
+
+// The executor cannot do its work (no `sbatch`, a refused submission, an
+// unreachable controller): the run is not started, the study stops with
+// this message and what the store holds stays true.
+class ExecutorError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// SLURM (docs/studies.md "SLURM"): each run is a batch job (several runs
+// proposed at once: one job array), `whipple simulate` in a script written
+// into the run directory, which must be on a file system the nodes share.
+struct SlurmOptions {
+  std::string partition, account;      // --partition, --account when not empty
+  double time_limit_s = 0;             // --time; 0: the study's run_time_limit, else none
+  int max_concurrent = 32;             // jobs queued or running at once (and array %N)
+  std::vector<std::string> sbatch_args;  // passed to sbatch as they are
+  double poll_seconds = 5;             // squeue interval (WHIPPLE_SLURM_POLL_SECONDS)
+  std::string tag;                     // the study's identity in job names (slurm_job_tag)
+};
+std::unique_ptr<Executor> make_slurm_executor(SlurmOptions opt, std::string whipple_binary);
+// Throws ExecutorError when sbatch, squeue or scancel is missing or squeue
+// cannot reach the controller; called before anything is written.
+void slurm_preflight();
+// A short hash of the database file and the study: job names carry it, so
+// jobs of another database or study are never taken for this one's.
+std::string slurm_job_tag(const std::string& db_path, const std::string& study_name, std::int64_t study_id);
+// "2h", "30min", "90 s", "1.5 h", "1d", "1-12:00:00", "HH:MM:SS", "MM" (minutes,
+// as sbatch reads a bare number) → seconds; std::invalid_argument otherwise.
+double parse_slurm_time(const std::string& text);
+
+struct SlurmJob {
+  std::string id;          // "123" or, for an array task, "123_4"
+  std::string state;       // SLURM's: PENDING, RUNNING, COMPLETED, CANCELLED, ...
+  int exit_code = 0, signal = 0;
+  std::string name, comment;
+};
+// The jobs of this user that squeue knows (all states, array tasks one by
+// one), by id; throws ExecutorError when squeue fails.
+std::map<std::string, SlurmJob> slurm_queue();
+// scancel the jobs (ids as above); throws ExecutorError when scancel fails.
+void slurm_cancel(const std::vector<std::string>& ids);
+// The jobs of a study among them, found by the tag and the run ids and
+// attempts their comments carry (`whipple TAG r12-a0 r13-a0 ...`, one entry
+// per array task).
+struct SlurmRunJob {
+  std::int64_t run_id = 0;
+  int attempt = 0;
+  SlurmJob job;
+};
+std::vector<SlurmRunJob> slurm_jobs_of(const std::map<std::string, SlurmJob>& queue, const std::string& tag);
+// True for the states of a job that has ended.
+bool slurm_state_final(const std::string& state);
 
 // Reads RUN_DIR/result.json (JSON, read with yaml-cpp) into a run end;
 // exit_code is the process's status, or -signal when a signal ended it.

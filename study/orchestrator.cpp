@@ -12,8 +12,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <memory>
+#include <new>
 #include <ostream>
 #include <set>
+#include <thread>
 
 #include "db/store.h"
 #include "study/planner.h"
@@ -51,29 +54,55 @@ class SignalGuard {
 // One orchestrator per database: an advisory lock the kernel drops when the
 // process dies, however it dies (SIGKILL, power cut), so a stale lock never
 // blocks a resume.
+// The lock file holds "PID STUDY" of its holder, for the message below and
+// for `whipple cancel`, which stops the holder of the study it cancels.
 class DbLock {
  public:
-  explicit DbLock(const std::string& db_path) : path_(db_path + ".lock") {
-    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw StudyBusyError("cannot open the lock file " + path_);
-    if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      char buf[32] = {0};
-      const ssize_t n = pread(fd_, buf, sizeof buf - 1, 0);
+  explicit DbLock(const std::string& db_path, const std::string& study = "") : path_(db_path + ".lock") {
+    if (!try_lock()) {
+      const auto [pid, holder] = read_holder(path_);
       ::close(fd_);
       fd_ = -1;
-      throw StudyBusyError("another `whipple run` (pid " + std::string(n > 0 ? buf : "?") +
+      throw StudyBusyError("another `whipple run` (pid " + (pid > 0 ? std::to_string(pid) : std::string("?")) +
                            ") is running a study in " + db_path + "; wait for it or stop it first");
     }
-    const std::string pid = std::to_string(getpid());
-    if (ftruncate(fd_, 0) == 0 && pwrite(fd_, pid.data(), pid.size(), 0) < 0) {
-      // The pid is only for the message above.
+    write_holder(study);
+  }
+  // Not throwing: for `whipple cancel`, which waits for the holder to go.
+  DbLock(const std::string& db_path, std::nothrow_t) : path_(db_path + ".lock") {
+    if (!try_lock() && fd_ >= 0) {
+      ::close(fd_);
+      fd_ = -1;
     }
+  }
+  bool held() const { return fd_ >= 0; }
+  void write_holder(const std::string& study) {
+    const std::string text = std::to_string(getpid()) + " " + study;
+    if (ftruncate(fd_, 0) == 0 && pwrite(fd_, text.data(), text.size(), 0) < 0) {
+      // The holder is only for messages and `whipple cancel`.
+    }
+  }
+  static std::pair<long, std::string> read_holder(const std::string& path) {
+    char buf[512] = {0};
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return {0, ""};
+    const ssize_t n = pread(fd, buf, sizeof buf - 1, 0);
+    ::close(fd);
+    if (n <= 0) return {0, ""};
+    std::string t(buf, static_cast<std::size_t>(n));
+    const auto sp = t.find(' ');
+    return {std::atol(t.substr(0, sp).c_str()), sp == std::string::npos ? "" : t.substr(sp + 1)};
   }
   ~DbLock() {
     if (fd_ >= 0) ::close(fd_);  // releases the lock
   }
 
  private:
+  bool try_lock() {
+    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw StudyBusyError("cannot open the lock file " + path_);
+    return flock(fd_, LOCK_EX | LOCK_NB) == 0;
+  }
   std::string path_;
   int fd_ = -1;
 };
@@ -139,8 +168,10 @@ std::string bracket_text(const Item& it) {
 std::string runs_root(const std::string& db_path) { return db_path + ".runs"; }
 
 int run_study(const StudySpec& spec, const StudyRunOptions& opt, std::ostream& out) {
+  // No sbatch, or a controller that does not answer: refused before anything is written.
+  if (opt.executor == "slurm") slurm_preflight();
   db::Store store = db::Store::open(opt.db_path, db::OpenMode::ReadWrite);
-  DbLock lock(opt.db_path);
+  DbLock lock(opt.db_path, spec.name);
 
   // The study: refuse a changed file under the same name, unless asked for a new study.
   std::optional<db::StudyRecord> study = store.find_study(spec.name);
@@ -169,8 +200,8 @@ int run_study(const StudySpec& spec, const StudyRunOptions& opt, std::ostream& o
   } else if (!opt.quiet) {
     out << "study " << spec.name << ": resuming from " << opt.db_path << "\n";
   }
-  const std::string root = fs::absolute(runs_root(opt.db_path)).string() + "/" + spec.name + "-" +
-                           std::to_string(study->id);
+  const std::string root = fs::absolute(opt.runs_dir.empty() ? runs_root(opt.db_path) : opt.runs_dir).string() +
+                           "/" + spec.name + "-" + std::to_string(study->id);
 
   for (std::size_t i = 0; i < spec.series.size(); ++i) {
     db::SeriesRecord r = to_record(spec, spec.series[i], static_cast<int>(i));
@@ -184,11 +215,26 @@ int run_study(const StudySpec& spec, const StudyRunOptions& opt, std::ostream& o
     for (const auto& s : spec.series) items.push_back({&s, by_key.at(s.key), {}, {}, true});
   }
 
-  std::unique_ptr<Executor> exec = opt.executor == "fake"
-                                       ? make_fake_executor(opt.jobs)
-                                       : make_local_executor(opt.jobs, opt.whipple_binary.empty()
-                                                                           ? self_binary()
-                                                                           : opt.whipple_binary);
+  const std::string binary = opt.whipple_binary.empty() ? self_binary() : opt.whipple_binary;
+  std::unique_ptr<Executor> exec;
+  if (opt.executor == "fake") {
+    exec = make_fake_executor(opt.jobs);
+  } else if (opt.executor == "slurm") {
+    SlurmOptions so = opt.slurm;
+    so.tag = slurm_job_tag(opt.db_path, spec.name, study->id);
+    exec = make_slurm_executor(so, binary);
+  } else {
+    exec = make_local_executor(opt.jobs, binary);
+  }
+  // SLURM jobs outlive their orchestrator; another executor would run
+  // their runs a second time beside them.
+  if (opt.executor != "slurm")
+    for (const auto& run : store.running_runs(study->id))
+      if (run.executor_handle.rfind("slurm:", 0) == 0)
+        throw StudyChangedError("run " + std::to_string(run.id) + " of study `" + spec.name + "` is SLURM job " +
+                                run.executor_handle.substr(6) +
+                                ", still queued or running: resume with --executor slurm, or stop the "
+                                "study's jobs with `whipple cancel --study " + spec.name + "` first");
   auto request_for = [&](const Item& it, const db::RunRecord& run) {
     RunRequest q;
     q.run_id = run.id;
@@ -247,7 +293,7 @@ int run_study(const StudySpec& spec, const StudyRunOptions& opt, std::ostream& o
       remaining += remaining_runs(it);
     }
     const double mean = session_runs ? session_run_seconds / session_runs : NAN;
-    const int lanes = std::max(1, opt.jobs);
+    const int lanes = std::max(1, exec->slots());
     const double eta = std::isnan(mean) ? NAN : mean * std::ceil(double(remaining) / lanes);
     char head[160];
     std::snprintf(head, sizeof head, "[series %zu/%zu done | runs %d done, %zu running, %d failed | ETA %s] ",
@@ -289,6 +335,14 @@ int run_study(const StudySpec& spec, const StudyRunOptions& opt, std::ostream& o
   int exit_code = 0;
   for (;;) {
     if (g_stop) {
+      if (exec->durable_handles()) {
+        // Cluster jobs go on without the orchestrator; the next run adopts them.
+        if (!opt.quiet)
+          out << "interrupted: " << inflight.size() << " " << exec->name()
+              << " job(s) left queued or running; run the same command to follow them, or "
+                 "`whipple cancel` to stop them\n";
+        return 130;
+      }
       exec->cancel_all();
       for (const auto& [id, f] : inflight) store.requeue_run(id);
       if (!opt.quiet)
@@ -304,18 +358,23 @@ int run_study(const StudySpec& spec, const StudyRunOptions& opt, std::ostream& o
       t.commit();
       if (!ev.empty()) print_progress(ev);
     }
-    // Dispatch what the searches need, while there are free slots.
-    for (std::size_t i = 0; i < items.size() && exec->in_flight() < exec->slots(); ++i) {
+    // Dispatch what the searches need, while there are free slots: all of
+    // this pass's runs at once (one job array on a cluster).
+    std::vector<RunRequest> batch;
+    std::vector<InFlight> batch_info;
+    auto free_slots = [&] { return exec->in_flight() + static_cast<int>(batch.size()) < exec->slots(); };
+    for (std::size_t i = 0; i < items.size() && free_slots(); ++i) {
       Item& it = items[i];
       if (it.progress.terminal()) continue;
       for (double v : it.progress.next) {
-        if (exec->in_flight() >= exec->slots()) break;
+        if (!free_slots()) break;
         const bool busy = std::any_of(inflight.begin(), inflight.end(), [&](const auto& kv) {
           return kv.second.item == i && kv.second.value == v;
         });
         if (busy) continue;
         // Recorded as running before it starts: if this process dies in
-        // between, the resume finds it "running", and runs it again.
+        // between, the resume finds it "running", and runs it again (or,
+        // on a cluster, finds its job by the run id in the job's comment).
         db::RunRecord probe;
         probe.value = v;
         probe.run_dir = run_dir_for(root, it, v);
@@ -325,10 +384,30 @@ int run_study(const StudySpec& spec, const StudyRunOptions& opt, std::ostream& o
         const db::RunRecord run = store.start_run(it.rec.id, v, probe.run_dir, this_host(), "",
                                                   db::utc_now_iso8601(), spec.hash, exec->describe(q));
         if (run.state != "running") continue;  // completed or failed meanwhile: derive sees it
-        q = request_for(it, run);
-        const std::string handle = exec->submit(q);
-        if (exec->durable_handles()) store.set_handle(run.id, handle);
-        inflight[run.id] = {i, v, run.attempts, handle};
+        batch.push_back(request_for(it, run));
+        batch_info.push_back({i, v, run.attempts, ""});
+      }
+    }
+    if (!batch.empty()) {
+      std::vector<std::string> handles;
+      try {
+        handles = exec->submit_many(batch);
+      } catch (const std::exception& e) {
+        // Not submitted: back in the queue, as if never dispatched. Jobs
+        // submitted before keep running; the next run follows them.
+        for (const auto& q : batch) store.requeue_run(q.run_id);
+        throw ExecutorError(std::string(e.what()) + " (" + std::to_string(batch.size()) +
+                            " run(s) put back in the queue; " + std::to_string(inflight.size()) +
+                            " earlier one(s) left running)");
+      }
+      if (exec->durable_handles()) {
+        db::Transaction t(store);
+        for (std::size_t k = 0; k < batch.size(); ++k) store.set_handle(batch[k].run_id, handles[k]);
+        t.commit();
+      }
+      for (std::size_t k = 0; k < batch.size(); ++k) {
+        batch_info[k].handle = handles[k];
+        inflight[batch[k].run_id] = batch_info[k];
       }
     }
     bool all_terminal = true;
@@ -350,7 +429,7 @@ int run_study(const StudySpec& spec, const StudyRunOptions& opt, std::ostream& o
       Item& it = items[f->second.item];
       // The run's end and its series' new state in one commit.
       db::Transaction t(store);
-      c.end.executor_handle = f->second.handle;
+      if (c.end.executor_handle.empty()) c.end.executor_handle = f->second.handle;
       store.finish_run(c.run_id, c.end, spec.max_attempts);
       const std::string series_event = refresh(it);
       t.commit();
@@ -389,6 +468,84 @@ int run_study(const StudySpec& spec, const StudyRunOptions& opt, std::ostream& o
   if (!opt.quiet) out << "study " << spec.name << " finished in " << format_duration(wall) << "\n";
   print_status(out, store, *study);
   return exit_code;
+}
+
+int cancel_study(const std::string& db_path, const std::string& study_name, std::ostream& out) {
+  if (!fs::exists(db_path)) throw db::Error("no database " + db_path);
+  std::vector<db::StudyRecord> targets;
+  {
+    db::Store ro = db::Store::open(db_path, db::OpenMode::ReadOnly);
+    for (const auto& s : ro.studies())
+      if (study_name.empty() || s.name == study_name) targets.push_back(s);
+  }
+  if (targets.empty()) throw StudyChangedError("no study `" + study_name + "` in " + db_path);
+
+  // A `whipple run` of a target study would take the cancelled jobs for
+  // failures and submit them again: stop it first (SIGTERM: it leaves its
+  // SLURM jobs, or stops and requeues its local runs), and wait for its lock.
+  auto lock = std::make_unique<DbLock>(db_path, std::nothrow);
+  if (!lock->held()) {
+    const auto [pid, holder] = DbLock::read_holder(db_path + ".lock");
+    const bool ours = std::any_of(targets.begin(), targets.end(), [&, h = holder](const auto& s) { return s.name == h; });
+    if (ours || holder.empty()) {
+      if (pid <= 0) throw StudyBusyError("a `whipple run` holds " + db_path + ".lock and its pid is unknown; stop it first");
+      out << "stopping `whipple run` (pid " << pid << ") of study " << (holder.empty() ? "?" : holder) << "\n";
+      ::kill(static_cast<pid_t>(pid), SIGTERM);
+      bool gone = false;
+      for (int i = 0; i < 600 && !gone; ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        lock = std::make_unique<DbLock>(db_path, std::nothrow);
+        gone = lock->held();
+      }
+      if (!gone) throw StudyBusyError("`whipple run` (pid " + std::to_string(pid) + ") did not stop within 60 s");
+    }
+  }
+
+  db::Store store = db::Store::open(db_path, db::OpenMode::ReadWrite);
+  int status = 0;
+  for (const auto& st : targets) {
+    const auto running = store.running_runs(st.id);
+    std::vector<db::RunRecord> slurm_runs;
+    bool empty_handles = false;
+    for (const auto& r : running) {
+      if (r.executor_handle.rfind("slurm:", 0) == 0) slurm_runs.push_back(r);
+      empty_handles = empty_handles || r.executor_handle.empty();
+    }
+    if (slurm_runs.empty() && !empty_handles) {
+      out << "study " << st.name << ": no SLURM jobs queued or running\n";
+      continue;
+    }
+    // Only jobs not yet ended: an ended job's result is still to be taken in
+    // by the next `whipple run`, so its run keeps its row as it is.
+    const std::map<std::string, SlurmJob> queue = slurm_queue();
+    std::map<std::int64_t, std::string> to_cancel;  // run id → job id
+    for (const auto& r : slurm_runs) {
+      const std::string id = r.executor_handle.substr(6);
+      const auto q = queue.find(id);
+      if (q != queue.end() && !slurm_state_final(q->second.state)) to_cancel[r.id] = id;
+    }
+    // Runs whose job id never reached the store (the orchestrator died
+    // right after sbatch): found by the tag and run id in the job's comment.
+    const std::string tag = slurm_job_tag(db_path, st.name, st.id);
+    for (const auto& j : slurm_jobs_of(queue, tag))
+      for (const auto& r : running)
+        if (r.id == j.run_id && r.attempts == j.attempt && r.executor_handle.empty() &&
+            !slurm_state_final(j.job.state))
+          to_cancel[r.id] = j.job.id;
+    std::vector<std::string> ids;
+    for (const auto& [run, id] : to_cancel) ids.push_back(id);
+    slurm_cancel(ids);  // throws, with the store untouched, when scancel fails
+    {
+      db::Transaction t(store);
+      for (const auto& [run, id] : to_cancel) store.requeue_run(run);
+      t.commit();
+    }
+    out << "study " << st.name << ": cancelled " << ids.size() << " SLURM job(s)";
+    for (std::size_t k = 0; k < ids.size() && k < 50; ++k) out << (k ? " " : ": ") << ids[k];
+    if (ids.size() > 50) out << " …";
+    out << "; their runs are queued again (`whipple run` resumes the study)\n";
+  }
+  return status;
 }
 
 }  // namespace whipple::study

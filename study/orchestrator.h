@@ -19,8 +19,10 @@ struct StudyRunOptions {
   int jobs = 1;
   int threads_per_job = 1;
   bool new_study = false;  // archive a study of the same name and start afresh
-  std::string executor = "local";  // local | fake (testing only)
+  std::string executor = "local";  // local | slurm | fake (testing only)
   std::string whipple_binary;      // the program whose `simulate` runs the cases
+  std::string runs_dir;            // the run directories' root; empty: runs_root(db_path)
+  SlurmOptions slurm;              // --executor slurm (its tag is set here)
   bool quiet = false;
 };
 
@@ -41,5 +43,12 @@ int run_study(const StudySpec& spec, const StudyRunOptions& opt, std::ostream& o
 
 // The directory that holds the run directories of a database.
 std::string runs_root(const std::string& db_path);
+
+// `whipple cancel`: stops the `whipple run` working on the study (SIGTERM;
+// one of a SLURM study leaves its jobs, one of local runs stops them), then
+// cancels the study's SLURM jobs still queued or running with scancel and
+// puts their runs back in the queue, so that `whipple run` resumes the study.
+// An empty study name: every current study. Returns the exit status.
+int cancel_study(const std::string& db_path, const std::string& study, std::ostream& out);
 
 }  // namespace whipple::study

@@ -6,9 +6,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <sstream>
 
+#include "study/executor.h"
 #include "study/input_error.h"
 #include "study/orchestrator.h"
 #include "study/planner.h"
@@ -179,7 +181,95 @@ struct StudyCli {
   bool new_study = false;
   std::string executor = "local";
   bool quiet = false;
+  std::string runs_dir;
+  // --executor slurm
+  std::string partition, account, time_limit;
+  int max_concurrent = 32;
+  std::vector<std::string> sbatch_args;
 };
+
+// sbatch options the SLURM executor sets itself: the job's identity (name,
+// comment), its script, output and array are how whipple finds its runs.
+const char* reserved_sbatch_option(const std::string& a) {
+  static const char* kReserved[] = {"--job-name", "-J", "--comment", "--array", "-a", "--output", "-o",
+                                    "--error", "-e", "--parsable", "--wrap", "--chdir", "-D",
+                                    "--requeue", "--cpus-per-task", "-c", "--ntasks", "-n"};
+  for (const char* r : kReserved) {
+    const std::string o = r;
+    if (a == o || a.rfind(o + "=", 0) == 0 || (o.size() == 2 && a.size() > 2 && a.rfind(o, 0) == 0)) return r;
+  }
+  return nullptr;
+}
+
+// SLURM jobs of a study: the live state of those the store has running
+// (squeue), the stored end of the others.
+void print_slurm_jobs(std::ostream& out, db::Store& store, const db::StudyRecord& study) {
+  const auto runs = store.runs_of_study(study.id);
+  std::vector<const db::RunRecord*> jobs;
+  bool live_needed = false;
+  for (const auto& r : runs)
+    if (r.executor_handle.rfind("slurm:", 0) == 0) {
+      jobs.push_back(&r);
+      live_needed = live_needed || r.state == "running";
+    }
+  if (jobs.empty()) return;
+  std::map<std::string, SlurmJob> queue;
+  std::string live_error;
+  if (live_needed) {
+    try {
+      queue = slurm_queue();
+    } catch (const ExecutorError& e) {
+      live_error = e.what();
+    }
+  }
+  std::map<std::string, std::vector<std::string>> by;  // queued|running|done|failed → "JOB (run N ...)"
+  for (const auto* r : jobs) {
+    const std::string id = r->executor_handle.substr(6);
+    std::string cat, note;
+    if (r->state == "completed") {
+      cat = "done";
+    } else if (r->state == "failed" || (r->state == "pending" && r->attempts > 0)) {
+      cat = "failed";
+      note = r->state == "pending" ? "will retry: " : "";
+      note += r->message;
+    } else if (r->state == "running") {
+      const auto q = queue.find(id);
+      if (!live_error.empty()) {
+        cat = "running";
+        note = "squeue unreachable";
+      } else if (q == queue.end()) {
+        cat = "running";
+        note = "unknown to squeue";
+      } else if (q->second.state == "RUNNING" || q->second.state == "COMPLETING") {
+        cat = "running";
+      } else if (slurm_state_final(q->second.state)) {
+        cat = q->second.state == "COMPLETED" ? "done" : "failed";
+        note = q->second.state + ", not yet taken in";
+      } else {
+        cat = "queued";
+        if (q->second.state != "PENDING") note = q->second.state;
+      }
+    } else {
+      continue;  // cancelled: no job
+    }
+    std::string item = id + " (run " + std::to_string(r->id);
+    if (!note.empty()) {
+      if (note.size() > 120) note = note.substr(0, 120) + "…";
+      item += ": " + note;
+    }
+    by[cat].push_back(item + ")");
+  }
+  out << "  SLURM jobs:";
+  for (const char* c : {"queued", "running", "done", "failed"}) out << " " << c << " " << by[c].size();
+  if (!live_error.empty()) out << "  (live state unknown: " << live_error << ")";
+  out << "\n";
+  for (const char* c : {"queued", "running", "done", "failed"}) {
+    if (by[c].empty()) continue;
+    out << "    " << c << ":";
+    for (const auto& i : by[c]) out << " " << i;
+    out << "\n";
+  }
+}
 
 void add_common(CLI::App* cmd, StudyCli& o) {
   cmd->add_option("--db", o.db, "SQLite database of studies and runs (default: whipple.db)");
@@ -222,12 +312,54 @@ void register_run(CLI::App& app) {
   cmd->add_flag("--new,--force-new", o->new_study,
                 "The study file changed: archive the stored study of this name and start afresh");
   cmd->add_option("--executor", o->executor,
-                  "local (default): `whipple simulate` processes; fake: a synthetic law, for testing only")
-      ->check(CLI::IsMember({"local", "fake"}));
+                  "local (default): `whipple simulate` processes; slurm: one SLURM batch job per run "
+                  "(docs/studies.md \"SLURM\"); fake: a synthetic law, for testing only")
+      ->check(CLI::IsMember({"local", "slurm", "fake"}));
+  cmd->add_option("--runs-dir", o->runs_dir,
+                  "Root of the run directories (default: FILE.runs beside the database); with "
+                  "--executor slurm, on a file system the nodes share");
+  auto* partition = cmd->add_option("--partition", o->partition, "slurm: the partition of the jobs");
+  auto* account = cmd->add_option("--account", o->account, "slurm: the account the jobs are charged to");
+  auto* time_limit = cmd->add_option("--time-limit", o->time_limit,
+                                     "slurm: each job's time limit, e.g. 2h, 30min, 1-00:00:00 "
+                                     "(default: the study's run_time_limit, else the partition's)");
+  auto* max_concurrent = cmd->add_option("--max-concurrent", o->max_concurrent,
+                                         "slurm: jobs queued or running at once (default 32)")
+                             ->check(CLI::Range(1, 100000));
+  auto* sbatch_arg = cmd->add_option("--sbatch-arg", o->sbatch_args,
+                                     "slurm: one more sbatch option, as --sbatch-arg=--qos=long; repeatable");
   cmd->add_flag("--quiet,-q", o->quiet, "Print only errors and the final status");
-  cmd->callback([o]() {
+  auto* jobs = cmd->get_option("--jobs");
+  cmd->callback([o, partition, account, time_limit, max_concurrent, sbatch_arg, jobs]() {
+    // Options checked before anything is read or written: exit 2.
+    SlurmOptions slurm;
+    if (o->executor == "slurm") {
+      if (jobs->count() > 0)
+        exit_with(2, "--jobs is for local runs; with --executor slurm, --max-concurrent limits the jobs queued or running");
+      if (!o->time_limit.empty()) {
+        try {
+          slurm.time_limit_s = parse_slurm_time(o->time_limit);
+        } catch (const std::invalid_argument& e) {
+          exit_with(2, std::string("--time-limit: ") + e.what());
+        }
+      }
+      for (const auto& a : o->sbatch_args) {
+        if (a.empty() || a[0] != '-') exit_with(2, "--sbatch-arg `" + a + "`: expected an sbatch option, e.g. --sbatch-arg=--qos=long");
+        if (const char* r = reserved_sbatch_option(a))
+          exit_with(2, "--sbatch-arg `" + a + "`: whipple sets " + r + " itself (it identifies the study's jobs)");
+      }
+      slurm.partition = o->partition;
+      slurm.account = o->account;
+      slurm.max_concurrent = o->max_concurrent;
+      slurm.sbatch_args = o->sbatch_args;
+    } else {
+      for (const CLI::Option* x : {partition, account, time_limit, max_concurrent, sbatch_arg})
+        if (x->count() > 0) exit_with(2, x->get_name() + " goes with --executor slurm");
+    }
     const StudySpec spec = load_study(o->study_file);  // InputError: exit 2, nothing written
     StudyRunOptions opt;
+    opt.slurm = slurm;
+    opt.runs_dir = o->runs_dir;
     opt.db_path = o->db;
     opt.jobs = o->jobs;
     opt.threads_per_job = o->threads_per_job;
@@ -241,8 +373,35 @@ void register_run(CLI::App& app) {
       exit_with(2, e.what());
     } catch (const StudyBusyError& e) {
       exit_with(1, e.what());
+    } catch (const ExecutorError& e) {
+      exit_with(1, e.what());
     } catch (const db::Error& e) {
       exit_with(1, e.what());
+    }
+    if (status != 0) throw CLI::RuntimeError(status);
+  });
+}
+
+void register_cancel(CLI::App& app) {
+  auto o = std::make_shared<StudyCli>();
+  auto study = std::make_shared<std::string>();
+  CLI::App* cmd = app.add_subcommand(
+      "cancel", "Stop a study: its `whipple run`, and its SLURM jobs (scancel); their runs go back to the "
+                "queue, so `whipple run` resumes the study.");
+  cmd->add_option("--db", o->db, "SQLite database (default: whipple.db)");
+  cmd->add_option("--study", *study, "Only this study (default: every current study)");
+  cmd->callback([o, study]() {
+    int status = 0;
+    try {
+      status = cancel_study(o->db, *study, std::cout);
+    } catch (const StudyChangedError& e) {
+      exit_with(2, e.what());
+    } catch (const StudyBusyError& e) {
+      exit_with(1, e.what());
+    } catch (const ExecutorError& e) {
+      exit_with(1, e.what());
+    } catch (const db::Error& e) {
+      exit_with(2, e.what());
     }
     if (status != 0) throw CLI::RuntimeError(status);
   });
@@ -263,6 +422,7 @@ void register_status(CLI::App& app) {
         if (!study->empty() && s.name != *study) continue;
         if (any) std::cout << "\n";
         print_status(std::cout, store, s);
+        print_slurm_jobs(std::cout, store, s);
         any = true;
       }
       if (!any) exit_with(study->empty() ? 0 : 2,
