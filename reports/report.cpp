@@ -1,4 +1,5 @@
 #include "reports/report.h"
+#include "reports/vtu_frames.h"
 
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
@@ -98,6 +99,7 @@ bool gnuplot_available() { return std::system("gnuplot --version >/dev/null 2>&1
 
 struct Chart {
   std::string name, title, caption;
+  int width = 900, height = 600;  // pixels of the PNG (and SVG) page
 };
 
 // Writes NAME.dat and NAME.gp (which draws NAME.png and NAME.svg), then runs
@@ -108,12 +110,12 @@ void render(const fs::path& dir, const Chart& c, const std::string& dat, const s
   gp << "# whipple report: " << c.title << "\n"
      << "# Re-run from this directory: gnuplot " << c.name << ".gp\n"
      << "set encoding utf8\n"
-     << "set terminal pngcairo size 900,600 enhanced font 'Sans,11'\n"
+     << "set terminal pngcairo size " << c.width << "," << c.height << " enhanced font 'Sans,11'\n"
      << "set output '" << c.name << ".png'\n"
      << "set title \"" << c.title << "\"\n"
      << "set grid\nset key outside right top\n"
      << body
-     << "set terminal svg size 900,600 enhanced font 'Sans,11'\n"
+     << "set terminal svg size " << c.width << "," << c.height << " enhanced font 'Sans,11'\n"
      << "set output '" << c.name << ".svg'\n"
      << "replot\n";
   write_file(dir / (c.name + ".gp"), gp.str());
@@ -231,6 +233,140 @@ std::optional<Chart> chart_profile(const fs::path& dir, const SeriesSummary& s) 
       << ps[i].what << ", " << num(ps[i].run->value * a.scale, "%.4g") << " " << a.unit << "'";
   }
   b << "\n";
+  render(dir, c, d.str(), b.str());
+  return c;
+}
+
+// Threshold projectile mass against impact velocity: the ballistic-limit
+// curve of mass series, one curve per wall (type and thickness).
+std::optional<Chart> chart_mass_limit(const fs::path& dir, const std::vector<SeriesSummary>& ss) {
+  std::map<std::string, std::vector<std::array<double, 3>>> rows;
+  for (const auto& s : ss)
+    if (s.rec.variable == "projectile_mass" && s.rec.threshold && s.rec.velocity_m_per_s) {
+      const std::string wall = s.rec.wall_type == "none" || !s.rec.wall_thickness_m
+                                   ? s.rec.wall_type
+                                   : s.rec.wall_type + ", " + num(*s.rec.wall_thickness_m * 1e3, "%.4g") + " mm";
+      rows[wall].push_back({*s.rec.velocity_m_per_s * 1e-3, *s.rec.threshold * 10.0,  // kg/m -> g/cm
+                            s.rec.threshold_uncertainty.value_or(0) * 10.0});
+    }
+  if (rows.empty()) return std::nullopt;
+  Chart c{"threshold_mass_vs_velocity", "Threshold projectile mass against impact velocity",
+          "Ballistic-limit curve: the threshold projectile mass of mass series against their impact velocity, "
+          "one curve per wall."};
+  std::ostringstream d, b;
+  d << "# velocity[km/s] threshold_mass[g/cm] uncertainty[g/cm]; one block per wall\n";
+  b << "set xlabel 'impact velocity (km/s)'\nset ylabel \"threshold projectile mass (g/cm)\"\n"
+    << "set offsets graph 0.05, graph 0.05, graph 0.1, graph 0.1\nplot ";
+  int i = 0;
+  for (auto& [wall, pts] : rows) {
+    std::sort(pts.begin(), pts.end());
+    if (i > 0) d << "\n\n";
+    d << "# wall " << wall << "\n";
+    for (const auto& p : pts) d << num(p[0], "%.10g") << " " << num(p[1], "%.10g") << " " << num(p[2], "%.10g") << "\n";
+    b << (i > 0 ? ", \\\n     " : "") << "'" << c.name << ".dat' index " << i
+      << " using 1:2:3 with yerrorlines lw 2 pt 7 title 'wall " << wall << "'";
+    ++i;
+  }
+  b << "\n";
+  render(dir, c, d.str(), b.str());
+  return c;
+}
+
+// Names of the frames' material indices and roles of their body indices,
+// from the run's result.json (empty when it has none).
+void read_frame_legend(const std::string& result_path, std::vector<std::string>& materials,
+                       std::vector<std::string>& roles) {
+  if (result_path.empty() || !fs::exists(result_path)) return;
+  try {
+    const YAML::Node root = YAML::LoadFile(result_path);
+    if (root["materials"] && root["materials"].IsSequence())
+      for (const auto& m : root["materials"]) materials.push_back(m.as<std::string>());
+    if (root["body_roles"] && root["body_roles"].IsSequence())
+      for (const auto& r : root["body_roles"]) roles.push_back(r.as<std::string>());
+  } catch (const YAML::Exception&) {
+  }
+}
+
+// Debris-cloud pictures of one run: particles coloured by material at up to
+// four of its stored frames (the first, the last and two between), from the
+// VTK series in its run directory. The x range follows the debris (projectile
+// and shield particles) so the cloud is not lost in a 400 mm wall.
+constexpr std::size_t kCloudFrames = 4;
+constexpr std::size_t kCloudMaxPoints = 40000;  // per frame; thinned evenly beyond
+
+std::optional<Chart> chart_cloud(const fs::path& dir, const db::RunRecord& run, const std::string& what,
+                                 const Axis& a) {
+  if (run.run_dir.empty()) return std::nullopt;
+  const std::vector<FrameRef> index = read_frame_index(run.run_dir);
+  if (index.empty()) return std::nullopt;
+  std::vector<std::size_t> pick;
+  for (std::size_t k = 0; k < kCloudFrames; ++k) {
+    const std::size_t i = index.size() == 1 ? 0 : (k * (index.size() - 1) + (kCloudFrames - 1) / 2) / (kCloudFrames - 1);
+    if (pick.empty() || pick.back() != i) pick.push_back(i);
+  }
+  std::vector<CloudFrame> frames;
+  try {
+    for (std::size_t i : pick) frames.push_back(read_frame(index[i]));
+  } catch (const FrameError&) {
+    return std::nullopt;  // frames of another layout or cut short: no picture rather than a wrong one
+  }
+  std::vector<std::string> materials, roles;
+  read_frame_legend(run.result_path, materials, roles);
+  auto is_debris = [&](std::int32_t body) {
+    return body >= 0 && static_cast<std::size_t>(body) < roles.size() && roles[body] != "wall";
+  };
+  double half = 0;
+  for (const auto& f : frames)
+    for (std::size_t i = 0; i < f.x.size(); ++i)
+      if (roles.empty() || is_debris(f.body[i])) half = std::max(half, std::abs(f.x[i]));
+  half = std::max(1.15 * half, 20e-3);
+
+  int max_material = 0;
+  Chart c{"cloud_run" + std::to_string(run.id),
+          "Debris cloud, run " + std::to_string(run.id) + " (" + what + ", " + num(run.value * a.scale, "%.4g") + " " +
+              a.unit + ")",
+          "Particles coloured by material at " + std::to_string(frames.size()) + " stored times of run " +
+              std::to_string(run.id) + " (" + what + "), from its VTK frames.",
+          1100, 900};
+  std::ostringstream d, b;
+  d << "# x[mm] y[mm] material; one block per frame (particles with |x| <= " << num(half * 1e3, "%.4g") << " mm)\n";
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const CloudFrame& f = frames[k];
+    std::size_t inside = 0;
+    for (double x : f.x) inside += std::abs(x) <= half;
+    const std::size_t stride = std::max<std::size_t>(1, (inside + kCloudMaxPoints - 1) / kCloudMaxPoints);
+    if (k > 0) d << "\n\n";
+    d << "# t = " << num(f.time_s * 1e6, "%.4g") << " us" << (stride > 1 ? ", every " + std::to_string(stride) + "th particle" : "") << "\n";
+    std::size_t seen = 0;
+    for (std::size_t i = 0; i < f.x.size(); ++i) {
+      if (std::abs(f.x[i]) > half) continue;
+      if (seen++ % stride) continue;
+      max_material = std::max(max_material, f.material[i]);
+      d << num(f.x[i] * 1e3, "%.6g") << " " << num(f.y[i] * 1e3, "%.6g") << " " << f.material[i] << "\n";
+    }
+  }
+  static const char* colours[] = {"#1f5fbf", "#d95f02", "#1b9e77", "#7570b3", "#e7298a", "#66a61e"};
+  b << "unset title\nset size ratio -1\nset key off\n";
+  for (int m = 0; m <= max_material; ++m) b << "set linetype " << m + 1 << " lc rgb '" << colours[m % 6] << "'\n";
+  b << "set xrange [" << num(-half * 1e3, "%.4g") << ":" << num(half * 1e3, "%.4g") << "]\n"
+    << "set multiplot layout " << (frames.size() > 2 ? 2 : 1) << "," << (frames.size() > 1 ? 2 : 1)
+    << " title \"" << c.title << "\"\n";
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    b << "set title 't = " << num(frames[k].time_s * 1e6, "%.4g") << " {/Symbol m}s'\n"
+      << "set xlabel 'x (mm)'\nset ylabel 'y (mm)'\n";
+    if (k == 0) {  // the legend: one entry per material, in the first panel
+      b << "set key outside top center horizontal\n";
+    } else {
+      b << "set key off\n";
+    }
+    b << "plot '" << c.name << ".dat' index " << k << " using 1:2:($3+1) with points pt 7 ps 0.15 lc variable notitle";
+    if (k == 0)
+      for (int m = 0; m <= max_material; ++m)
+        b << ", NaN with points pt 7 ps 1.5 lt " << m + 1 << " title '"
+          << (static_cast<std::size_t>(m) < materials.size() ? materials[m] : "material " + std::to_string(m)) << "'";
+    b << "\n";
+  }
+  b << "unset multiplot\n";
   render(dir, c, d.str(), b.str());
   return c;
 }
@@ -575,8 +711,15 @@ void write_report(const ReportOptions& opt) {
       charts.push_back(chart_by_wall(tmp, {"threshold_velocity_vs_wall", "Threshold velocity against wall thickness",
                                            "Threshold (ballistic-limit) velocity against wall thickness per wall type."},
                                      "threshold velocity (km/s)", vlim));
+    if (auto c = chart_mass_limit(tmp, ss)) charts.push_back(*c);
     for (const auto& s : ss)
       if (auto c = chart_profile(tmp, s)) charts.push_back(*c);
+    // Debris-cloud pictures of the runs that bracket each series' limit.
+    std::set<std::int64_t> drawn;
+    for (const auto& s : ss)
+      for (auto [r, what] : {std::pair{&s.min_fail_run, "perforated"}, std::pair{&s.max_safe_run, "not perforated"}})
+        if (*r && drawn.insert((*r)->id).second)
+          if (auto c = chart_cloud(tmp, **r, what, axis_of(s.rec.variable))) charts.push_back(*c);
 
     write_file(tmp / "series.csv", series_csv(ss));
     write_file(tmp / "runs.csv", runs_csv(ss, all));

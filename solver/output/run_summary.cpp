@@ -73,6 +73,26 @@ void write_run_summary(std::ostream& out, const Simulation& sim, const RunRecord
   w.field("requested_end_time_s", sim.settings().end_time);
   w.field("wall_seconds", wall);
 
+  // Names of the material indices the VTK frames carry (the reports colour
+  // debris-cloud pictures by them).
+  w.key("materials");
+  w.begin_array(true);
+  for (const auto& m : sim.model().materials) w.value(m.name);
+  w.end_array();
+  // Roles of the body indices, so a reader of the frames can tell the debris
+  // (projectile, shield) from the wall.
+  w.key("body_roles");
+  w.begin_array(true);
+  for (const auto& b : sim.model().bodies) {
+    switch (b.role) {
+      case BodyRole::Projectile: w.value("projectile"); break;
+      case BodyRole::Shield: w.value("shield"); break;
+      case BodyRole::Wall: w.value("wall"); break;
+      default: w.value("other"); break;
+    }
+  }
+  w.end_array();
+
   w.key("particles");
   w.begin_object();
   w.field("initial", counts.initial);
