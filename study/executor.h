@@ -118,6 +118,9 @@ struct SlurmJob {
 // The jobs of this user that squeue knows (all states, array tasks one by
 // one), by id; throws ExecutorError when squeue fails.
 std::map<std::string, SlurmJob> slurm_queue();
+// A job of that list by id; an array task whose whole array was cancelled
+// task by task is listed by SLURM as the array's own id ("12", not "12_3").
+const SlurmJob* slurm_find(const std::map<std::string, SlurmJob>& queue, const std::string& id);
 // scancel the jobs (ids as above); throws ExecutorError when scancel fails.
 void slurm_cancel(const std::vector<std::string>& ids);
 // The jobs of a study among them, found by the tag and the run ids and

@@ -521,8 +521,8 @@ int cancel_study(const std::string& db_path, const std::string& study_name, std:
     std::map<std::int64_t, std::string> to_cancel;  // run id → job id
     for (const auto& r : slurm_runs) {
       const std::string id = r.executor_handle.substr(6);
-      const auto q = queue.find(id);
-      if (q != queue.end() && !slurm_state_final(q->second.state)) to_cancel[r.id] = id;
+      const SlurmJob* q = slurm_find(queue, id);
+      if (q && !slurm_state_final(q->state)) to_cancel[r.id] = id;
     }
     // Runs whose job id never reached the store (the orchestrator died
     // right after sbatch): found by the tag and run id in the job's comment.

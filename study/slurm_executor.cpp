@@ -441,16 +441,14 @@ class SlurmExecutor final : public Executor {
     }
     std::vector<std::string> missing;
     for (auto& [run_id, j] : jobs_) {
-      const auto it = q.find(j.id);
-      if (it == q.end()) missing.push_back(j.id);
-      else j.state = it->second.state;
+      if (const SlurmJob* f = slurm_find(q, j.id)) j.state = f->state;
+      else missing.push_back(j.id);
     }
     std::map<std::string, SlurmJob> acct = sacct_jobs(missing);
     for (auto it = jobs_.begin(); it != jobs_.end();) {
       Job& j = it->second;
-      const SlurmJob* s = nullptr;
-      if (auto f = q.find(j.id); f != q.end()) s = &f->second;
-      else if (auto g = acct.find(j.id); g != acct.end()) s = &g->second;
+      const SlurmJob* s = slurm_find(q, j.id);
+      if (!s) s = slurm_find(acct, j.id);
       std::optional<db::RunEnd> end;
       if (s && slurm_state_final(s->state)) end = ending(j, *s);
       else if (!s) end = vanished(j);
@@ -552,9 +550,37 @@ std::map<std::string, SlurmJob> slurm_queue() {
     j.name = trim(f[3]);
     for (std::size_t i = 4; i < f.size(); ++i) j.comment += (i > 4 ? "|" : "") + f[i];
     j.comment = trim(j.comment);
-    if (!j.id.empty()) out[j.id] = j;
+    if (j.id.empty()) continue;
+    // Tasks of an array not yet split (pending, or cancelled while pending)
+    // come as one line, "12_[0-3,5%2]": one entry per task.
+    const auto lb = j.id.find("_[");
+    if (lb == std::string::npos) {
+      out[j.id] = j;
+      continue;
+    }
+    const std::string base = j.id.substr(0, lb);
+    std::string list = j.id.substr(lb + 2);
+    list = list.substr(0, list.find_first_of("]%"));
+    for (const auto& part : split(list, ',')) {
+      const auto dash = part.find('-');
+      const long lo = std::atol(part.substr(0, dash).c_str());
+      const long hi = dash == std::string::npos ? lo : std::atol(part.substr(dash + 1).c_str());
+      for (long t = lo; t <= hi && t - lo < 1000000; ++t) {
+        SlurmJob task = j;
+        task.id = base + "_" + std::to_string(t);
+        out[task.id] = task;
+      }
+    }
   }
   return out;
+}
+
+const SlurmJob* slurm_find(const std::map<std::string, SlurmJob>& queue, const std::string& id) {
+  if (const auto it = queue.find(id); it != queue.end()) return &it->second;
+  const auto us = id.find('_');
+  if (us == std::string::npos) return nullptr;
+  const auto it = queue.find(id.substr(0, us));
+  return it != queue.end() && slurm_state_final(it->second.state) ? &it->second : nullptr;
 }
 
 void slurm_cancel(const std::vector<std::string>& ids) {

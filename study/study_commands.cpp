@@ -233,21 +233,21 @@ void print_slurm_jobs(std::ostream& out, db::Store& store, const db::StudyRecord
       note = r->state == "pending" ? "will retry: " : "";
       note += r->message;
     } else if (r->state == "running") {
-      const auto q = queue.find(id);
+      const SlurmJob* q = slurm_find(queue, id);
       if (!live_error.empty()) {
         cat = "running";
         note = "squeue unreachable";
-      } else if (q == queue.end()) {
+      } else if (!q) {
         cat = "running";
         note = "unknown to squeue";
-      } else if (q->second.state == "RUNNING" || q->second.state == "COMPLETING") {
+      } else if (q->state == "RUNNING" || q->state == "COMPLETING") {
         cat = "running";
-      } else if (slurm_state_final(q->second.state)) {
-        cat = q->second.state == "COMPLETED" ? "done" : "failed";
-        note = q->second.state + ", not yet taken in";
+      } else if (slurm_state_final(q->state)) {
+        cat = q->state == "COMPLETED" ? "done" : "failed";
+        note = q->state + ", not yet taken in";
       } else {
         cat = "queued";
-        if (q->second.state != "PENDING") note = q->second.state;
+        if (q->state != "PENDING") note = q->state;
       }
     } else {
       continue;  // cancelled: no job
