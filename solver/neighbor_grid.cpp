@@ -56,6 +56,108 @@ void NeighborGrid::build(const double* x, const double* y, std::size_t n, double
   cursor_.assign(cell_start_.begin(), cell_start_.end() - 1);
   order_.resize(n);
   for (std::size_t i = 0; i < n; ++i) order_[cursor_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+  // The same cells as one level, so for_each_candidate_range() also works on
+  // this grid for particles with support · h ≤ cell_size.
+  Level L;
+  L.h_max = 0.5 * cell_size;
+  L.x0 = x0;
+  L.y0 = y0;
+  L.inv_w = inv_w;
+  L.inv_h = inv_h;
+  L.ncx = ncx_;
+  L.ncy = ncy_;
+  support_ = 2.0;
+  levels_.assign(1, L);
+}
+
+void NeighborGrid::build_levels(const double* x, const double* y, const double* h, std::size_t n,
+                                double support, const GridGeometry& geometry) {
+  geometry_ = geometry;
+  support_ = support;
+  levels_.clear();
+  order_.resize(n);
+  cell_x_.clear();
+  cell_y_.clear();
+  ncx_ = ncy_ = 0;
+  if (n == 0) {
+    cell_start_.assign(1, 0);
+    return;
+  }
+  double hmin = std::numeric_limits<double>::max();
+#pragma omp parallel for reduction(min : hmin)
+  for (std::size_t i = 0; i < n; ++i) hmin = std::min(hmin, h[i]);
+  if (!(hmin > 0)) throw std::runtime_error("neighbour grid: a particle has a non-positive smoothing length");
+
+  // Level of each particle; a factor 2 of h per level, at most 32 levels.
+  constexpr int kMaxLevels = 32;
+  level_of_.resize(n);
+  int nlevels = 1;
+#pragma omp parallel for reduction(max : nlevels)
+  for (std::size_t i = 0; i < n; ++i) {
+    const int l = std::clamp(static_cast<int>(std::floor(std::log2(h[i] / hmin) + 1e-9)), 0, kMaxLevels - 1);
+    level_of_[i] = static_cast<std::uint8_t>(l);
+    nlevels = std::max(nlevels, l + 1);
+  }
+  struct Box {
+    double xmin = std::numeric_limits<double>::max(), xmax = -std::numeric_limits<double>::max();
+    double ymin = std::numeric_limits<double>::max(), ymax = -std::numeric_limits<double>::max();
+    double hmax = 0;
+    std::size_t count = 0;
+  };
+  std::vector<Box> box(nlevels);
+  for (std::size_t i = 0; i < n; ++i) {
+    Box& b = box[level_of_[i]];
+    b.xmin = std::min(b.xmin, x[i]); b.xmax = std::max(b.xmax, x[i]);
+    b.ymin = std::min(b.ymin, y[i]); b.ymax = std::max(b.ymax, y[i]);
+    b.hmax = std::max(b.hmax, h[i]);
+    ++b.count;
+  }
+  // Each non-empty level gets cells of side support × its largest h.
+  std::vector<int> level_index(nlevels, -1);
+  std::size_t cells = 0;
+  for (int l = 0; l < nlevels; ++l) {
+    const Box& b = box[l];
+    if (b.count == 0) continue;
+    Level L;
+    L.h_max = b.hmax;
+    const double side = support * b.hmax;
+    double w = side;
+    if (geometry.periodic_x) {
+      const double period = geometry.period_x1 - geometry.period_x0;
+      L.ncx = std::max(1, static_cast<int>(std::floor(period / side)));
+      w = period / L.ncx;  // ≥ side
+      L.x0 = geometry.period_x0;
+    } else {
+      L.ncx = static_cast<int>(std::floor((b.xmax - b.xmin) / w)) + 1;
+      L.x0 = b.xmin;
+    }
+    L.y0 = b.ymin;
+    L.ncy = static_cast<int>(std::floor((b.ymax - b.ymin) / side)) + 1;
+    L.inv_w = 1.0 / w;
+    L.inv_h = 1.0 / side;
+    L.cell_offset = cells;
+    const double c = static_cast<double>(L.ncx) * L.ncy;
+    if (!(cells + c < 2.0e8))
+      throw std::runtime_error("neighbour grid would need more than 2e8 cells: particles have spread far "
+                               "beyond the bodies (set a domain box)");
+    cells += static_cast<std::size_t>(c);
+    level_index[l] = static_cast<int>(levels_.size());
+    levels_.push_back(L);
+  }
+
+  cell_of_.resize(n);
+#pragma omp parallel for
+  for (std::size_t i = 0; i < n; ++i) {
+    const Level& L = levels_[level_index[level_of_[i]]];
+    const int cx = std::clamp(static_cast<int>(std::floor((x[i] - L.x0) * L.inv_w)), 0, L.ncx - 1);
+    const int cy = std::clamp(static_cast<int>(std::floor((y[i] - L.y0) * L.inv_h)), 0, L.ncy - 1);
+    cell_of_[i] = static_cast<std::uint32_t>(L.cell_offset + static_cast<std::size_t>(cy) * L.ncx + cx);
+  }
+  cell_start_.assign(cells + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of_[i] + 1];
+  for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
+  cursor_.assign(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) order_[cursor_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
 }
 
 }  // namespace whipple::solver

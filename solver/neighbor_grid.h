@@ -4,6 +4,7 @@
 // lies in the 3×3 block of cells around it. Building is O(N + cells); the
 // sorted order doubles as a locality-preserving traversal order.
 #include <cstddef>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -16,9 +17,60 @@ struct GridGeometry {
 
 class NeighborGrid {
  public:
-  // Bins n particles at (x, y) into cells of side ≥ cell_size.
+  // Bins n particles at (x, y) into cells of side ≥ cell_size (one level).
   void build(const double* x, const double* y, std::size_t n, double cell_size,
              const GridGeometry& geometry);
+
+  // Bins particles by smoothing length into levels, each spanning a factor 2
+  // of h (level ℓ holds h_min·2^ℓ ≤ h < h_min·2^(ℓ+1)), each with its own
+  // cells of side kSupport × the level's largest h. A graded model (a fine
+  // debris cloud and core, a coarse far field) then searches small cells for
+  // small particles instead of cells sized by the largest h anywhere. The
+  // sorted order is by level, then by cell. Query with
+  // for_each_candidate_range(); the 3×3 accessors below are for build().
+  void build_levels(const double* x, const double* y, const double* h, std::size_t n,
+                    double support, const GridGeometry& geometry);
+
+  // Visits contiguous ranges [begin, end) of the sorted order that together
+  // hold every particle j with |x_i − x_j| < support·(h_i + h_j)/2, for a
+  // particle at (xi, yi) with smoothing length hi (grid of build_levels()).
+  template <class F>
+  void for_each_candidate_range(double xi, double yi, double hi, F&& f) const {
+    for (const Level& L : levels_) {
+      const double reach = 0.5 * support_ * (hi + L.h_max);
+      int r0 = static_cast<int>(std::floor((yi - reach - L.y0) * L.inv_h));
+      int r1 = static_cast<int>(std::floor((yi + reach - L.y0) * L.inv_h));
+      if (r1 < 0 || r0 >= L.ncy) continue;
+      r0 = r0 < 0 ? 0 : r0;
+      r1 = r1 >= L.ncy ? L.ncy - 1 : r1;
+      int c0 = static_cast<int>(std::floor((xi - reach - L.x0) * L.inv_w));
+      int c1 = static_cast<int>(std::floor((xi + reach - L.x0) * L.inv_w));
+      // Up to two column spans per row: one, or two when a periodic row wraps.
+      int a0, a1, b0 = 1, b1 = 0;
+      if (!geometry_.periodic_x) {
+        if (c1 < 0 || c0 >= L.ncx) continue;
+        a0 = c0 < 0 ? 0 : c0;
+        a1 = c1 >= L.ncx ? L.ncx - 1 : c1;
+      } else if (c1 - c0 + 1 >= L.ncx) {
+        a0 = 0;
+        a1 = L.ncx - 1;
+      } else {
+        a0 = ((c0 % L.ncx) + L.ncx) % L.ncx;
+        a1 = ((c1 % L.ncx) + L.ncx) % L.ncx;
+        if (a1 < a0) {  // wraps: [a0, ncx) and [0, a1]
+          b0 = 0;
+          b1 = a1;
+          a1 = L.ncx - 1;
+        }
+      }
+      for (int r = r0; r <= r1; ++r) {
+        const std::uint32_t* row = cell_start_.data() + L.cell_offset + static_cast<std::size_t>(r) * L.ncx;
+        if (row[a0] < row[a1 + 1]) f(row[a0], row[a1 + 1]);
+        if (b0 <= b1 && row[b0] < row[b1 + 1]) f(row[b0], row[b1 + 1]);
+      }
+    }
+  }
+  std::size_t level_count() const { return levels_.size(); }
 
   std::size_t cell_count() const { return static_cast<std::size_t>(ncx_) * ncy_; }
   int ncx() const { return ncx_; }
@@ -59,6 +111,17 @@ class NeighborGrid {
   std::vector<std::uint32_t> order_, cell_start_, cursor_;
   std::vector<std::int32_t> cell_x_, cell_y_;
   std::vector<std::uint32_t> cell_of_;
+
+  struct Level {
+    double h_max = 0;           // largest h in the level
+    double x0 = 0, y0 = 0;      // lower-left corner of its cells
+    double inv_w = 0, inv_h = 0;  // 1 / cell width, 1 / cell height
+    int ncx = 0, ncy = 0;
+    std::size_t cell_offset = 0;  // its first cell in cell_start_
+  };
+  std::vector<Level> levels_;
+  double support_ = 2.0;
+  std::vector<std::uint8_t> level_of_;
 };
 
 }  // namespace whipple::solver

@@ -13,8 +13,10 @@ namespace whipple::solver {
 // (eq. 23) and resolves the projectile (a ≈ 2 mm: 16 particles across at
 // `default`) and shield; the wall is resolved twice as coarsely (64 rows
 // through a 16 mm wall at `default`) within ±20 mm of the shot line, where
-// the debris cloud's core lands, and twice as coarsely again beyond. Each
-// factor stays 2 because the neighbour grid's cells follow the largest h.
+// the debris cloud's core lands, and beyond that its spacing doubles band by
+// band up to 8× the core's (bands [20, 40], [40, 80], [80, 160], [160, 200]
+// mm). The neighbour grid has cells per smoothing-length level, so the
+// coarse far field does not slow the search in the fine core.
 PaperResolution paper_resolution(const std::string& name) {
   PaperResolution r;
   r.name = name;
@@ -23,17 +25,17 @@ PaperResolution paper_resolution(const std::string& name) {
     r.debris_spacing = 0.25e-3;
     r.wall_spacing = 0.5e-3;
     r.wall_core_half_width = 20e-3;
-    r.wall_max_spacing = 1e-3;
+    r.wall_max_spacing = 4e-3;
   } else if (name == "default") {
     r.debris_spacing = 0.125e-3;
     r.wall_spacing = 0.25e-3;
     r.wall_core_half_width = 20e-3;
-    r.wall_max_spacing = 0.5e-3;
+    r.wall_max_spacing = 2e-3;
   } else if (name == "fine") {
     r.debris_spacing = 0.0625e-3;
     r.wall_spacing = 0.125e-3;
     r.wall_core_half_width = 20e-3;
-    r.wall_max_spacing = 0.25e-3;
+    r.wall_max_spacing = 1e-3;
   } else {
     std::string known;
     for (const auto& n : paper_resolution_names()) known += (known.empty() ? "" : ", ") + n;

@@ -61,8 +61,8 @@ void Simulation::evaluate_rates_with(const std::vector<double>* switch_state) {
   timings_.eos += seconds_since(t0);
 
   t0 = Clock::now();
-  grid_.build(ps_.x.data(), ps_.y.data(), ps_.size(), kernel::kSupport * smoothing_length_max(),
-              settings_.geometry);
+  grid_.build_levels(ps_.x.data(), ps_.y.data(), ps_.h.data(), ps_.size(), kernel::kSupport,
+                     settings_.geometry);
   timings_.grid += seconds_since(t0);
 
   t0 = Clock::now();
@@ -133,8 +133,8 @@ void Simulation::remove_outside_domain() {
 }
 
 void Simulation::reorder_by_cell() {
-  grid_.build(ps_.x.data(), ps_.y.data(), ps_.size(), kernel::kSupport * smoothing_length_max(),
-              settings_.geometry);
+  grid_.build_levels(ps_.x.data(), ps_.y.data(), ps_.h.data(), ps_.size(), kernel::kSupport,
+                     settings_.geometry);
   std::vector<std::size_t> order(grid_.order().begin(), grid_.order().end());
   ps_.permute(order);
 }

@@ -34,15 +34,14 @@ std::uint64_t pair_loop(const ParticleSet& ps, const NeighborGrid& grid,
     // unstressed, and its waker (solver/paper_setup.h) activates it before any
     // moving particle comes within a kernel support (docs/walls.md).
     if (ps.flags[i] & kInactive) continue;
-    const int cx = grid.cell_x()[i], cy = grid.cell_y()[i];
     const std::uint8_t* bonded_row = bonded + static_cast<std::size_t>(pi.group) * ngroups;
 
     double drho = 0, ax = 0, ay = 0, de = 0;
     double lxx = 0, lxy = 0, lyx = 0, lyy = 0;
     std::uint64_t local_pairs = 0;
 
-    for (int row = cy - 1; row <= cy + 1; ++row) {
-      grid.for_each_row_range(cx, row, [&](std::uint32_t begin, std::uint32_t end) {
+    {
+      grid.for_each_candidate_range(pi.x, pi.y, pi.h, [&](std::uint32_t begin, std::uint32_t end) {
         for (std::uint32_t kj = begin; kj < end; ++kj) {
           const PackedParticle& pj = packed[kj];
           double dx = pi.x - pj.x;
