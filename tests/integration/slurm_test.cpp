@@ -30,6 +30,7 @@
 #include <sqlite3.h>
 
 #include "db/store.h"
+#include "study/executor.h"
 
 namespace fs = std::filesystem;
 using whipple::db::OpenMode;
@@ -489,4 +490,49 @@ TEST(Slurm, StatusShowsQueuedJobsAndCancelStopsTheStudyAndItsJobs) {
   const auto after = jobs_in_sacct();
   EXPECT_EQ(after.size(), 8u);
   EXPECT_EQ(std::count_if(after.begin(), after.end(), [](const auto& j) { return j.second == "COMPLETED"; }), 7);
+}
+
+// Without a cluster: what `--time-limit` reads, and how a job's comment
+// names its runs (one word per array task).
+TEST(Slurm, TimeLimitsAndJobCommentsAreReadWithoutACluster) {
+  using whipple::study::parse_slurm_time;
+  EXPECT_DOUBLE_EQ(parse_slurm_time("2h"), 7200);
+  EXPECT_DOUBLE_EQ(parse_slurm_time("1.5 h"), 5400);
+  EXPECT_DOUBLE_EQ(parse_slurm_time("30min"), 1800);
+  EXPECT_DOUBLE_EQ(parse_slurm_time("90 s"), 90);
+  EXPECT_DOUBLE_EQ(parse_slurm_time("1d"), 86400);
+  EXPECT_DOUBLE_EQ(parse_slurm_time("45"), 45 * 60);             // sbatch: a bare number is minutes
+  EXPECT_DOUBLE_EQ(parse_slurm_time("10:30"), 10 * 60 + 30);     // MM:SS
+  EXPECT_DOUBLE_EQ(parse_slurm_time("01:30:00"), 5400);          // HH:MM:SS
+  EXPECT_DOUBLE_EQ(parse_slurm_time("1-12"), 36 * 3600);         // D-HH
+  EXPECT_DOUBLE_EQ(parse_slurm_time("2-00:30:00"), 2 * 86400 + 1800);
+  for (const char* bad : {"", "2x", "-5 min", "0 s", "1:2:3:4", "h", "2 fortnights", "1-"})
+    EXPECT_THROW(parse_slurm_time(bad), std::invalid_argument) << bad;
+
+  std::map<std::string, whipple::study::SlurmJob> q;
+  auto add = [&](const std::string& id, const std::string& state, const std::string& comment) {
+    whipple::study::SlurmJob j;
+    j.id = id;
+    j.state = state;
+    j.comment = comment;
+    q[id] = j;
+  };
+  add("7_0", "RUNNING", "whipple abcd1234 r3-a0 r4-a1");
+  add("7_1", "PENDING", "whipple abcd1234 r3-a0 r4-a1");
+  add("8", "PENDING", "whipple abcd1234 r5-a2");
+  add("9", "PENDING", "whipple ffff0000 r5-a2");  // another study
+  add("10", "CANCELLED", "whipple abcd1234 r6-a0 r7-a0");  // an array cancelled task by task
+  const auto jobs = whipple::study::slurm_jobs_of(q, "abcd1234");
+  std::map<std::int64_t, std::pair<int, std::string>> by_run;
+  for (const auto& j : jobs) by_run[j.run_id] = {j.attempt, j.job.id};
+  ASSERT_EQ(by_run.size(), 4u);
+  EXPECT_EQ(by_run[3], std::make_pair(0, std::string("7_0")));
+  EXPECT_EQ(by_run[4], std::make_pair(1, std::string("7_1")));
+  EXPECT_EQ(by_run[5], std::make_pair(2, std::string("8")));
+  EXPECT_EQ(by_run[6], std::make_pair(0, std::string("10")));
+  // A task of that cancelled array is found under the array's id; a task of
+  // a running array never is.
+  ASSERT_NE(whipple::study::slurm_find(q, "10_1"), nullptr);
+  EXPECT_EQ(whipple::study::slurm_find(q, "10_1")->state, "CANCELLED");
+  EXPECT_EQ(whipple::study::slurm_find(q, "8_3"), nullptr);
 }
