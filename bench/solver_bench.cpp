@@ -6,6 +6,11 @@
 //                                 damage) for N particles: cost per particle
 //                                 should stay flat from 10k to 1M
 //   BM_ProjectileOnShield         the default impact: wall time per simulated µs
+//   BM_GradedPairs/levels:L       the pair loop on a graded model (a fine
+//                                 0.125 mm core in a field graded to 2 mm,
+//                                 as the paper preset `default`) with the
+//                                 level grid (L = 1) or one grid of cells
+//                                 2 h_max (L = 0), 1 thread
 #include <benchmark/benchmark.h>
 
 #ifdef _OPENMP
@@ -14,6 +19,8 @@
 
 #include <cmath>
 
+#include "solver/physics/sph_forces.h"
+#include "solver/kernel.h"
 #include "solver/scenario.h"
 #include "solver/simulation.h"
 #include "../tests/support/paper_materials.h"
@@ -108,6 +115,66 @@ void BM_ProjectileOnShield(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ProjectileOnShield)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+
+// A 20 × 16 mm core at 0.125 mm flanked on both sides by bands of 0.25, 0.5,
+// 1 and 2 mm spacing, each twice as wide as the one inside it; every band is
+// bonded to its neighbours, so the whole is one continuum.
+Simulation graded() {
+  ScenarioSpec spec;
+  spec.materials = {whipple::test_support::paper_aluminium()};
+  spec.spacing = 0.125e-3;
+  double edge = 10e-3, sp = 0.125e-3;
+  BodySpec core;
+  core.name = "core";
+  core.x0 = -edge; core.x1 = edge; core.y0 = -16e-3; core.y1 = 0;
+  spec.bodies = {core};
+  for (int b = 1; b <= 4; ++b) {
+    sp *= 2;
+    for (int side : {-1, 1}) {
+      BodySpec band = core;
+      band.name = "band" + std::to_string(b) + (side < 0 ? "L" : "R");
+      band.spacing = sp;
+      band.x0 = side < 0 ? -2 * edge : edge;
+      band.x1 = side < 0 ? -edge : 2 * edge;
+      spec.bodies.push_back(band);
+    }
+    edge *= 2;
+  }
+  for (const auto& a : spec.bodies)
+    for (const auto& b : spec.bodies) spec.bonded.emplace_back(a.name, b.name);
+  auto built = build_scenario(spec);
+  auto& ps = built.particles;
+  for (std::size_t i = 0; i < ps.size(); ++i) ps.vy[i] = -50.0 * std::exp(-std::abs(ps.x[i]) / 10e-3);
+  return Simulation(std::move(built.model), std::move(ps), {});
+}
+
+void BM_GradedPairs(benchmark::State& state) {
+  set_threads(1);
+  auto sim = graded();
+  sim.evaluate_rates();  // EOS state for the pair loop
+  const ParticleSet& ps = sim.particles();
+  NeighborGrid grid;
+  double hmax = 0;
+  for (double h : ps.h) hmax = std::max(hmax, h);
+  auto build = [&] {
+    if (state.range(0))
+      grid.build_levels(ps.x.data(), ps.y.data(), ps.h.data(), ps.size(), kernel::kSupport, {});
+    else
+      grid.build(ps.x.data(), ps.y.data(), ps.size(), kernel::kSupport * hmax, {});
+  };
+  PairForces forces;
+  Derivatives out;
+  std::uint64_t pairs = 0;
+  for (auto _ : state) {
+    build();
+    forces.evaluate(ps, grid, sim.model().interactions, {}, out);
+    pairs += forces.last_pair_count();
+  }
+  state.SetItemsProcessed(state.iterations() * ps.size());
+  state.counters["particles"] = double(ps.size());
+  state.counters["neighbours"] = double(pairs) / (state.iterations() * ps.size());
+}
+BENCHMARK(BM_GradedPairs)->ArgName("levels")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

@@ -112,18 +112,23 @@ TEST(PaperType1, EmaxResolutionAt4kms) {
   EXPECT_NEAR(wall.e_max, e[0], 0.1 * e[0]);
 }
 
-// The graded far field is a shortcut: at coarse resolution a wall graded
-// beyond ±20 mm and a wall of one spacing across its 400 mm give the same
-// outcome and Ê_max within 5 %.
+// The graded far field is a shortcut: at coarse resolution the preset's wall
+// (spacing doubling band by band to 8× the core's beyond ±20 mm) and a wall
+// coarsened only once (2×, `max_wall_spacing` 1 mm) give the same outcome and
+// Ê_max within 5 %. (At default the two gave the same Ê_max to 8 digits and
+// the same core-ply failure counts within 1 %: docs/walls.md.)
 TEST(PaperType1, GradedWallLeavesTheResultUnchanged) {
   for (const char* v : {"3km/s", "4km/s"}) {
     const std::string base = kType1 + " --set velocity=" + v;
     const Result graded = run_paper(std::string("graded_") + v[0], base + " --set resolution=coarse");
-    const Result uniform = run_paper(std::string("uniform_") + v[0],
-                                     base + " --set 'resolution={base: coarse, core_half_width: 200 mm}'");
+    const Result once = run_paper(std::string("graded2x_") + v[0],
+                                  base + " --set 'resolution={base: coarse, max_wall_spacing: 1 mm}'");
     ASSERT_EQ(graded.status, 0);
-    ASSERT_EQ(uniform.status, 0);
-    EXPECT_EQ(graded.outcome, uniform.outcome) << v;
-    EXPECT_NEAR(graded.e_max, uniform.e_max, 0.05 * uniform.e_max) << v;
+    ASSERT_EQ(once.status, 0);
+    EXPECT_EQ(graded.outcome, once.outcome) << v;
+    EXPECT_NEAR(graded.e_max, once.e_max, 0.05 * once.e_max) << v;
+    std::printf("[paper] %s coarse: graded 8x %s %.4g MJ/m^2 (%.0f s), graded 2x %s %.4g MJ/m^2 (%.0f s)\n", v,
+                graded.outcome.c_str(), graded.e_max * 1e-6, graded.wall_seconds, once.outcome.c_str(),
+                once.e_max * 1e-6, once.wall_seconds);
   }
 }
