@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -322,6 +323,7 @@ std::optional<Chart> chart_cloud(const fs::path& dir, const db::RunRecord& run, 
   half = std::max(1.15 * half, 20e-3);
 
   int max_material = 0;
+  double ylo = std::numeric_limits<double>::max(), yhi = -ylo;  // of the drawn particles, shared by the panels
   Chart c{"cloud_run" + std::to_string(run.id),
           "Debris cloud, run " + std::to_string(run.id) + " (" + what + ", " + num(run.value * a.scale, "%.4g") + " " +
               a.unit + ")",
@@ -342,13 +344,18 @@ std::optional<Chart> chart_cloud(const fs::path& dir, const db::RunRecord& run, 
       if (std::abs(f.x[i]) > half) continue;
       if (seen++ % stride) continue;
       max_material = std::max(max_material, f.material[i]);
+      ylo = std::min(ylo, f.y[i]);
+      yhi = std::max(yhi, f.y[i]);
       d << num(f.x[i] * 1e3, "%.6g") << " " << num(f.y[i] * 1e3, "%.6g") << " " << f.material[i] << "\n";
     }
   }
   static const char* colours[] = {"#1f5fbf", "#d95f02", "#1b9e77", "#7570b3", "#e7298a", "#66a61e"};
   b << "unset title\nset size ratio -1\nset key off\n";
   for (int m = 0; m <= max_material; ++m) b << "set linetype " << m + 1 << " lc rgb '" << colours[m % 6] << "'\n";
+  if (ylo > yhi) ylo = yhi = 0;
+  const double ypad = 0.03 * std::max(yhi - ylo, 1e-3);
   b << "set xrange [" << num(-half * 1e3, "%.4g") << ":" << num(half * 1e3, "%.4g") << "]\n"
+    << "set yrange [" << num((ylo - ypad) * 1e3, "%.4g") << ":" << num((yhi + ypad) * 1e3, "%.4g") << "]\n"
     << "set multiplot layout " << (frames.size() > 2 ? 2 : 1) << "," << (frames.size() > 1 ? 2 : 1)
     << " title \"" << c.title << "\"\n";
   for (std::size_t k = 0; k < frames.size(); ++k) {
@@ -363,7 +370,8 @@ std::optional<Chart> chart_cloud(const fs::path& dir, const db::RunRecord& run, 
     if (k == 0)
       for (int m = 0; m <= max_material; ++m)
         b << ", NaN with points pt 7 ps 1.5 lt " << m + 1 << " title '"
-          << (static_cast<std::size_t>(m) < materials.size() ? materials[m] : "material " + std::to_string(m)) << "'";
+          << (static_cast<std::size_t>(m) < materials.size() ? materials[m] : "material " + std::to_string(m))
+          << "' noenhanced";
     b << "\n";
   }
   b << "unset multiplot\n";

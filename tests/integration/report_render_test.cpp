@@ -204,8 +204,8 @@ TEST(ReportRender, DebrisCloudPicturesComeFromTheRunsFrames) {
     EXPECT_EQ(dat.find("# t = 0.50"), std::string::npos);
     // Coloured by material, named from result.json.
     const std::string gp = slurp(out / (name + ".gp"));
-    EXPECT_NE(gp.find("title 'aluminium'"), std::string::npos) << gp;
-    EXPECT_NE(gp.find("title 'gr_ep'"), std::string::npos) << gp;
+    EXPECT_NE(gp.find("title 'aluminium' noenhanced"), std::string::npos) << gp;
+    EXPECT_NE(gp.find("title 'gr_ep' noenhanced"), std::string::npos) << gp;  // no subscript e
     EXPECT_NE(slurp(out / "index.html").find("src=\"" + name + ".png\""), std::string::npos);
   }
 }
