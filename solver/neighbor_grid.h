@@ -1,8 +1,10 @@
 #pragma once
-// Cell-linked list by counting sort: particles are binned into square cells of
-// side ≥ the largest kernel support (2 h_max), so every neighbour of a particle
-// lies in the 3×3 block of cells around it. Building is O(N + cells); the
-// sorted order doubles as a locality-preserving traversal order.
+// Cell-linked list by counting sort. build(): one grid of square cells of
+// side ≥ the largest kernel support (2 h_max), so every neighbour of a
+// particle lies in the 3×3 block of cells around it. build_levels(): one grid
+// per level of smoothing length (the solver's pair loop), so small particles
+// search small cells. Building is O(N + cells); the sorted order doubles as a
+// locality-preserving traversal order.
 #include <cstddef>
 #include <cmath>
 #include <cstdint>
