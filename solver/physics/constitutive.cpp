@@ -230,7 +230,12 @@ double signal_speed(const ParticleSet& ps, const Model& model, std::size_t i) {
   const Material& mat = model.materials[ps.material[i]];
   const double c = ps.c[i];
   double extra = 0.0;  // modulus beyond the bulk modulus, Pa
-  if (mat.strength == StrengthModel::JohnsonCook) extra = 4.0 / 3.0 * mat.jc.shear_modulus;
+  // Failed (D = 1) or melted aluminium carries no deviatoric stress, so no
+  // shear stiffness adds to its wave speed. (Kept there, 4G/3ρ grows without
+  // bound as such a particle expands in the debris cloud and drives the time
+  // step of eq. (23) towards zero.)
+  if (mat.strength == StrengthModel::JohnsonCook && !(ps.flags[i] & (kFailed | kMelted)))
+    extra = 4.0 / 3.0 * mat.jc.shear_modulus;
   else if (mat.strength == StrengthModel::Orthotropic) {
     // The stiffest longitudinal modulus of the ply (the fibre direction) is
     // carried by the EOS's a1 = ρ0 c0² plus the stored-stress part C − a1.

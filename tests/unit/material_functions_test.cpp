@@ -6,6 +6,9 @@
 
 #include "solver/materials/eos.h"
 #include "solver/materials/johnson_cook.h"
+#include "solver/model.h"
+#include "solver/particles.h"
+#include "solver/physics/constitutive.h"
 #include "support/paper_materials.h"
 
 using namespace whipple::solver;
@@ -66,4 +69,33 @@ TEST(JohnsonCook, FractureStrainHandValues) {
   // High triaxiality drives ε_f down towards D1.
   const double ef_hi = johnson_cook_fracture_strain(al.damage, al.jc, -3e9, sbar, 1.0, 300.0);
   EXPECT_NEAR(ef_hi, 0.13 + 0.13 * std::exp(-15.0), 1e-12);
+}
+
+// The time step's wave speed (eq. 23): an intact aluminium particle at rest
+// carries the longitudinal elastic wave, sqrt(c0² + 4G/(3ρ0)); a failed or
+// melted one has no deviatoric stress, so only the bulk wave c remains, and
+// it stays bounded however far the particle has expanded.
+TEST(SignalSpeed, ShearStiffnessOnlyWhileTheMaterialHasStrength) {
+  using namespace whipple::solver;
+  Model model;
+  model.materials = {paper_aluminium()};
+  const Material& al = model.materials[0];
+  ParticleSet ps;
+  ps.resize(3);
+  for (std::size_t i = 0; i < 3; ++i) {
+    ps.material[i] = 0;
+    ps.rho[i] = al.eos.rho0;
+    ps.c[i] = al.eos.c0;
+  }
+  ps.flags[1] = kFailed;
+  ps.flags[2] = kMelted;
+  const double cl = std::sqrt(al.eos.c0 * al.eos.c0 + 4.0 / 3.0 * al.jc.shear_modulus / al.eos.rho0);
+  EXPECT_NEAR(signal_speed(ps, model, 0), cl, 1e-9 * cl);
+  EXPECT_NEAR(cl, 6452.0, 5.0);  // Table 1: c0 = 5.33 km/s, G = 27.6 GPa, ρ0 = 2.785 g/cm³
+  EXPECT_DOUBLE_EQ(signal_speed(ps, model, 1), al.eos.c0);
+  EXPECT_DOUBLE_EQ(signal_speed(ps, model, 2), al.eos.c0);
+  // Expanded to 1 % of ρ0 (a debris particle drifting apart): still c, where
+  // 4G/(3ρ) would give 64 km/s.
+  ps.rho[2] = 0.01 * al.eos.rho0;
+  EXPECT_DOUBLE_EQ(signal_speed(ps, model, 2), al.eos.c0);
 }
