@@ -95,7 +95,7 @@ TEST(SignalSpeed, ShearStiffnessOnlyWhileTheMaterialHasStrength) {
   EXPECT_DOUBLE_EQ(signal_speed(ps, model, 1), al.eos.c0);
   EXPECT_DOUBLE_EQ(signal_speed(ps, model, 2), al.eos.c0);
   // Expanded to 1 % of ρ0 (a debris particle drifting apart): still c, where
-  // 4G/(3ρ) would give 64 km/s.
+  // sqrt(4G/(3ρ)) alone would be 36 km/s.
   ps.rho[2] = 0.01 * al.eos.rho0;
   EXPECT_DOUBLE_EQ(signal_speed(ps, model, 2), al.eos.c0);
 }
