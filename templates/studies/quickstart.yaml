@@ -4,8 +4,8 @@
 # 0.25 km/s, the first two runs side by side with --jobs 2. The wall is 4 mm
 # thick: at this preset that wall shows the paper's Figure 4 pattern (NP at
 # 3 km/s, P at 4 km/s), while the paper's 16 mm wall is not perforated up to
-# 6 km/s here (docs/walls.md "Against the paper"). About 2 minutes on two
-# cores.
+# 6 km/s here (docs/walls.md "Against the paper"). Four runs, under a
+# minute on two cores.
 study:
   name: quickstart
   description: Type 1, 4 mm, velocity limit between 3 and 4 km/s at the coarse preset
