@@ -40,70 +40,68 @@ std::uint64_t pair_loop(const ParticleSet& ps, const NeighborGrid& grid,
     double lxx = 0, lxy = 0, lyx = 0, lyy = 0;
     std::uint64_t local_pairs = 0;
 
-    {
-      grid.for_each_candidate_range(pi.x, pi.y, pi.h, [&](std::uint32_t begin, std::uint32_t end) {
-        for (std::uint32_t kj = begin; kj < end; ++kj) {
-          const PackedParticle& pj = packed[kj];
-          double dx = pi.x - pj.x;
-          if constexpr (Periodic) {
-            if (dx > half_period) dx -= period;
-            else if (dx < -half_period) dx += period;
-          }
-          const double dy = pi.y - pj.y;
-          const double r2 = dx * dx + dy * dy;
-          const double hij = 0.5 * (pi.h + pj.h);
-          if (r2 >= 4.0 * hij * hij || r2 <= 1e-24 * hij * hij) continue;  // outside support, or self
-          ++local_pairs;
-          const double r = std::sqrt(r2);
-          const double F = kernel::gradient_factor(r, hij);  // ∇_i W_ij = F (x_i − x_j)
-          const double gx = F * dx, gy = F * dy;
-          const double dvx = pi.vx - pj.vx, dvy = pi.vy - pj.vy;
-          const double vdotx = dvx * dx + dvy * dy;
-
-          // Artificial viscosity Π_ij, eqs. (4)-(6): only for approaching pairs.
-          double pi_visc = 0.0;
-          if (vdotx < 0.0) {
-            const double mu = hij * vdotx / (r2 + vzeta * hij * hij);
-            const double cbar = 0.5 * (pi.c + pj.c);
-            const double rhobar = 0.5 * (pi.rho + pj.rho);
-            pi_visc = (-va * mu * cbar + vb * mu * mu) / rhobar;
-          }
-
-          const bool continuum = bonded_row[pj.group] != 0;
-          double tx, ty;  // m_j (σ_i/ρ_i² + σ_j/ρ_j² − Π δ) · ∇_i W, eq. (2)
-          if (continuum && !(pi.broken | pj.broken)) {
-            const double axx = pi.sxx + pj.sxx - pi_visc;
-            const double ayy = pi.syy + pj.syy - pi_visc;
-            const double axy = pi.sxy + pj.sxy;
-            tx = pj.mass * (axx * gx + axy * gy);
-            ty = pj.mass * (axy * gx + ayy * gy);
-            // Velocity gradient: L^{αβ} = Σ V_j (u_j − u_i)^α ∂_β W, eqs. (9)-(10).
-            lxx -= pj.volume * dvx * gx; lxy -= pj.volume * dvx * gy;
-            lyx -= pj.volume * dvy * gx; lyy -= pj.volume * dvy * gy;
-          } else {
-            // Contact (Figure 2), or material that has failed: positive
-            // pressure only. Separate bodies interact only while approaching;
-            // failed material of one body pushes whenever it is compressed.
-            if (!continuum) {
-              const auto& si = sw[k];
-              const auto& sj = sw[kj];
-              double sdx = si.x - sj.x;
-              if constexpr (Periodic) {
-                if (sdx > half_period) sdx -= period;
-                else if (sdx < -half_period) sdx += period;
-              }
-              if ((si.vx - sj.vx) * sdx + (si.vy - sj.vy) * (si.y - sj.y) >= 0.0) continue;
-            }
-            const double a = -(pi.pc + pj.pc) - pi_visc;
-            tx = pj.mass * a * gx;
-            ty = pj.mass * a * gy;
-          }
-          ax += tx; ay += ty;
-          drho += pj.volume * vdotx * F;              // eq. (1)
-          de -= 0.5 * (dvx * tx + dvy * ty);          // eq. (3)
+    grid.for_each_candidate_range(pi.x, pi.y, pi.h, [&](std::uint32_t begin, std::uint32_t end) {
+      for (std::uint32_t kj = begin; kj < end; ++kj) {
+        const PackedParticle& pj = packed[kj];
+        double dx = pi.x - pj.x;
+        if constexpr (Periodic) {
+          if (dx > half_period) dx -= period;
+          else if (dx < -half_period) dx += period;
         }
-      });
-    }
+        const double dy = pi.y - pj.y;
+        const double r2 = dx * dx + dy * dy;
+        const double hij = 0.5 * (pi.h + pj.h);
+        if (r2 >= 4.0 * hij * hij || r2 <= 1e-24 * hij * hij) continue;  // outside support, or self
+        ++local_pairs;
+        const double r = std::sqrt(r2);
+        const double F = kernel::gradient_factor(r, hij);  // ∇_i W_ij = F (x_i − x_j)
+        const double gx = F * dx, gy = F * dy;
+        const double dvx = pi.vx - pj.vx, dvy = pi.vy - pj.vy;
+        const double vdotx = dvx * dx + dvy * dy;
+
+        // Artificial viscosity Π_ij, eqs. (4)-(6): only for approaching pairs.
+        double pi_visc = 0.0;
+        if (vdotx < 0.0) {
+          const double mu = hij * vdotx / (r2 + vzeta * hij * hij);
+          const double cbar = 0.5 * (pi.c + pj.c);
+          const double rhobar = 0.5 * (pi.rho + pj.rho);
+          pi_visc = (-va * mu * cbar + vb * mu * mu) / rhobar;
+        }
+
+        const bool continuum = bonded_row[pj.group] != 0;
+        double tx, ty;  // m_j (σ_i/ρ_i² + σ_j/ρ_j² − Π δ) · ∇_i W, eq. (2)
+        if (continuum && !(pi.broken | pj.broken)) {
+          const double axx = pi.sxx + pj.sxx - pi_visc;
+          const double ayy = pi.syy + pj.syy - pi_visc;
+          const double axy = pi.sxy + pj.sxy;
+          tx = pj.mass * (axx * gx + axy * gy);
+          ty = pj.mass * (axy * gx + ayy * gy);
+          // Velocity gradient: L^{αβ} = Σ V_j (u_j − u_i)^α ∂_β W, eqs. (9)-(10).
+          lxx -= pj.volume * dvx * gx; lxy -= pj.volume * dvx * gy;
+          lyx -= pj.volume * dvy * gx; lyy -= pj.volume * dvy * gy;
+        } else {
+          // Contact (Figure 2), or material that has failed: positive
+          // pressure only. Separate bodies interact only while approaching;
+          // failed material of one body pushes whenever it is compressed.
+          if (!continuum) {
+            const auto& si = sw[k];
+            const auto& sj = sw[kj];
+            double sdx = si.x - sj.x;
+            if constexpr (Periodic) {
+              if (sdx > half_period) sdx -= period;
+              else if (sdx < -half_period) sdx += period;
+            }
+            if ((si.vx - sj.vx) * sdx + (si.vy - sj.vy) * (si.y - sj.y) >= 0.0) continue;
+          }
+          const double a = -(pi.pc + pj.pc) - pi_visc;
+          tx = pj.mass * a * gx;
+          ty = pj.mass * a * gy;
+        }
+        ax += tx; ay += ty;
+        drho += pj.volume * vdotx * F;              // eq. (1)
+        de -= 0.5 * (dvx * tx + dvy * ty);          // eq. (3)
+      }
+    });
     out.drho[i] = pi.rho * drho;
     out.dvx[i] = ax; out.dvy[i] = ay; out.de[i] = de;
     out.Lxx[i] = lxx; out.Lxy[i] = lxy; out.Lyx[i] = lyx; out.Lyy[i] = lyy;
