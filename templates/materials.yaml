@@ -66,6 +66,10 @@ materials:
       nu12: 0.25
       nu23: 0.38
       a66: 1.4                             # anisotropy of plastic flow, eq. (17)
+      # How the stored stress and the EOS share the mean stress: linear_bulk
+      # keeps Table 2's stiffness at small strain; deviatoric lets the EOS carry
+      # all of it (docs/materials.md "Where the stress lives").
+      eos_split: linear_bulk
       # Master curve of the total stress model (the paper does not print it):
       #   ε̄p = A (max(ε̄̇, reference_rate) / reference_rate)^(-rate_exponent) σ̄^n,
       #   σ̄ in `stress_unit`, ε̄̇ the ply's effective strain rate.

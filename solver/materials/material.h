@@ -51,6 +51,15 @@ struct CompositeParams {
   // Whether Xc and Yc fail the ply too (Table 2 gives them; the paper's text
   // names only the tensile fibre mode). A switch for sensitivity studies.
   bool compressive_failure = true;
+  // How the stored stress and the EOS share the mean stress (docs/materials.md
+  // "Where the stress lives"). LinearBulk: the stored stress's rate is the
+  // ply's full stress rate less the EOS's linear term a1 η̇, so small strains
+  // follow Table 2's stiffness exactly. Deviatoric: the stored stress is the
+  // deviator of the ply's stress rate and the EOS carries all of the mean
+  // stress (the classic hydrocode split; far stiffer across the fibres,
+  // 5.0 km/s against 2.7, since ρ0 c0² of Table 2 is 35 GPa).
+  enum class EosSplit { LinearBulk, Deviatoric };
+  EosSplit eos_split = EosSplit::LinearBulk;
 };
 
 enum class StrengthModel { Hydrodynamic, JohnsonCook, Orthotropic };

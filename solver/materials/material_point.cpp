@@ -24,11 +24,12 @@ MaterialPoint::MaterialPoint(const Material& material, double ply_angle_deg) {
 // State order: ρ, e, s_xx, s_yy, s_xy, s_zz.
 void MaterialPoint::stage_rates(double k[6]) {
   update_eos(ps_, model_);
-  stress_rates(ps_, model_, grad_, rates_);
   const double Lxx = grad_.Lxx[0], Lyy = grad_.Lyy[0];
+  grad_.drho[0] = -ps_.rho[0] * (Lxx + Lyy);  // continuity, which the lamina's stress rate reads
+  stress_rates(ps_, model_, grad_, rates_);
   const double Dxy = 0.5 * (grad_.Lxy[0] + grad_.Lyx[0]);
   const double rho = ps_.rho[0], p = ps_.p[0];
-  k[0] = -rho * (Lxx + Lyy);  // continuity
+  k[0] = grad_.drho[0];
   // ė = σ : D / ρ with σ = s − P δ (ε̇_zz = 0, so σ_zz does no work).
   k[1] = ((ps_.sxx[0] - p) * Lxx + (ps_.syy[0] - p) * Lyy + 2.0 * ps_.sxy[0] * Dxy) / rho;
   k[2] = rates_.sxx[0]; k[3] = rates_.syy[0]; k[4] = rates_.sxy[0]; k[5] = rates_.szz[0];

@@ -92,8 +92,15 @@ void orthotropic_stress_rate(const ParticleSet& ps, const Material& mat,
   double rxx, ryy, rxy, rzz;
   composite::from_ply(o, r, rxx, ryy, rxy, rzz);
   const double a1 = mat.eos.rho0 * mat.eos.c0 * mat.eos.c0;
-  // ṡ = σ̇ + Ṗ_lin δ with Ṗ_lin = a1 η̇ = −a1 (ρ/ρ0) tr ε̇, so that σ̇ = ṡ − Ṗ δ = C ε̇.
-  const double p_lin_rate = -a1 * (ps.rho[i] / mat.eos.rho0) * (Lxx + Lyy);
+  // ṡ = σ̇ + Ṗ_lin δ with Ṗ_lin = a1 η̇ = a1 ρ̇/ρ0, so that σ̇ = ṡ − Ṗ δ = C ε̇.
+  // ρ̇ is the continuity equation's own rate (eq. 1), the one the EOS's ρ
+  // follows, not −ρ tr L: the two differ wherever pairs do not enter L
+  // (contact across a ply interface, failed neighbours), and with a1 three
+  // times C22 any difference would become a spurious mean stress.
+  // Deviatoric split: ṡ = dev(σ̇_ply) and the EOS carries the whole mean stress.
+  const double p_lin_rate = mat.composite.eos_split == CompositeParams::EosSplit::Deviatoric
+                                ? -(rxx + ryy + rzz) / 3.0
+                                : a1 * d.drho[i] / mat.eos.rho0;
   out.sxx[i] = rxx + p_lin_rate + 2.0 * sxy * wxy;
   out.syy[i] = ryy + p_lin_rate - 2.0 * sxy * wxy;
   out.szz[i] = rzz + p_lin_rate;

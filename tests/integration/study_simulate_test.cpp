@@ -110,7 +110,8 @@ TEST(StudySimulate, RealRunsThroughTheLocalExecutor) {
     const auto t = s.query("SELECT outcome FROM runs WHERE series_id = ?1 AND value = ?2", {lim.rows[0][6], v});
     return t.rows.empty() ? std::string("?") : str(t.rows[0][0]);
   };
-  EXPECT_EQ(outcome_at(safe), "NP");
+  // The safe end holds: NP, or SP, which by default does not count as failure.
+  EXPECT_TRUE(outcome_at(safe) == "NP" || outcome_at(safe) == "SP") << outcome_at(safe);
   EXPECT_EQ(outcome_at(fail), "P");
   // Ê_max,b from the stored runs, recomputed here: (min Ê_max of P + max Ê_max of NP) / 2.
   const auto ends = s.query("SELECT (SELECT min(e_max) FROM runs WHERE series_id = ?1 AND outcome = 'P'), "

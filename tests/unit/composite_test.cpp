@@ -322,6 +322,33 @@ TEST(CompositeTimeStep, SignalSpeedIsTheFibreLongitudinalSpeed) {
   EXPECT_NEAR(signal_speed(mp.particles(), mp.model(), 0), expect, 1e-3 * expect);
 }
 
+TEST(CompositeSplit, UniaxialStrainAcrossTheFibresFollowsEachSplit) {
+  // A 0° ply compressed across its fibres (ε_yy only, 1e-5, elastic; the
+  // master curve's plastic strain at these stresses is ~1e-17).
+  // linear_bulk: σ = C ε exactly, σ_yy = C22 ε, σ_xx = C12 ε.
+  // deviatoric: the stored stress is the deviator of C ε, whose mean here is
+  // m ε with m = (C12 + C22 + C23)/3 = 6.72 GPa, and the EOS carries the mean
+  // stress with its own modulus a1 = ρ0 c0² (35.2 GPa): σ_yy = (C22 − m + a1) ε
+  // and σ_xx = (C12 − m + a1) ε.
+  const cm::LaminaStiffness c = cm::lamina_stiffness(grep().composite);
+  const double m_row = (c.C12 + c.C22 + c.C23) / 3.0;
+  const double a1 = 1600.0 * 4690.0 * 4690.0;
+  const double eps = -1e-5;
+  for (auto split : {CompositeParams::EosSplit::LinearBulk, CompositeParams::EosSplit::Deviatoric}) {
+    Material m = grep();
+    m.composite.eos_split = split;
+    MaterialPoint mp(m, 0.0);
+    for (int k = 0; k < 100; ++k) mp.step({0, 0, 0, eps / (100 * 1e-9)}, 1e-9);
+    const bool dev = split == CompositeParams::EosSplit::Deviatoric;
+    const double Myy = dev ? c.C22 - m_row + a1 : c.C22, Mxx = dev ? c.C12 - m_row + a1 : c.C12;
+    EXPECT_NEAR(mp.sigma_yy() / eps, Myy, 2e-3 * Myy) << (dev ? "deviatoric" : "linear_bulk");
+    EXPECT_NEAR(mp.sigma_xx() / eps, Mxx, 2e-3 * Myy) << (dev ? "deviatoric" : "linear_bulk");
+  }
+  // The deviatoric split's wave across the fibres: sqrt(40.1 GPa / ρ0) = 5.0 km/s
+  // against Table 2's 2.70 km/s.
+  EXPECT_NEAR(std::sqrt((c.C22 - m_row + a1) / 1600.0), 5007.0, 10.0);
+}
+
 TEST(CompositeData, TemplateGrEpIsTheVerifiedLamina) {
   // templates/materials.yaml must carry the values these tests verify.
   const auto lib = whipple::study::load_material_library(whipple::study::default_materials_path());
@@ -340,4 +367,5 @@ TEST(CompositeData, TemplateGrEpIsTheVerifiedLamina) {
                       {y.eos.gamma, t.eos.gamma}, {y.specific_heat, t.specific_heat}})
     EXPECT_NEAR(u, v, 1e-9 * std::abs(v));
   EXPECT_TRUE(a.compressive_failure);
+  EXPECT_EQ(a.eos_split, CompositeParams::EosSplit::LinearBulk) << "Table 2's stiffness at small strain";
 }

@@ -153,6 +153,44 @@ TEST(MaterialsIO, MasterCurveCoefficientConvertsFromItsStressUnit) {
   EXPECT_DOUBLE_EQ(c.master_reference_rate, 1e-3);
 }
 
+TEST(MaterialsIO, EosSplitIsReadAndAnUnknownOneIsPositioned) {
+  const std::string base = R"(materials:
+  lamina:
+    specific_heat: 1 J/(g K)
+    eos: {rho0: 1.6 g/cm^3, c0: 4.69 km/s, xi: 1.57, gamma: 0.87}
+    strength:
+      model: orthotropic
+      E11: 139 GPa
+      E22: 9.85 GPa
+      G12: 5.25 GPa
+      G23: 3.8 GPa
+      nu12: 0.25
+      nu23: 0.38
+      a66: 1.4
+      eos_split: SPLIT
+    failure: {Xt: 1.45 GPa, Xc: 1.45 GPa, Yt: 0.26 GPa, Yc: 1.03 GPa, S12: 0.465 GPa, S23: 0.465 GPa}
+)";
+  auto with = [&](const std::string& split) {
+    std::string t = base;
+    t.replace(t.find("SPLIT"), 5, split);
+    return t;
+  };
+  {
+    const ws::YamlDocument doc = ws::YamlDocument::load_string(with("deviatoric"), "lamina.yaml");
+    const ws::MaterialLibrary lib = ws::read_material_library(doc, doc.root()["materials"]);
+    EXPECT_EQ(lib.materials.at(0).composite.eos_split, solver::CompositeParams::EosSplit::Deviatoric);
+  }
+  try {
+    const ws::YamlDocument doc = ws::YamlDocument::load_string(with("voigt"), "lamina.yaml");
+    ws::read_material_library(doc, doc.root()["materials"]);
+    FAIL() << "an unknown split was accepted";
+  } catch (const ws::InputError& e) {
+    EXPECT_EQ(e.line(), 14) << e.what();
+    EXPECT_EQ(e.column(), 18) << e.what();
+    EXPECT_NE(e.message().find("`linear_bulk` or `deviatoric`"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ScenarioIO, ValuesArriveInSI) {
   const ws::LoadedScenario s = load_text(kTwoBodies);
   const solver::ScenarioSpec& spec = s.spec;

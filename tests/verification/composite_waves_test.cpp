@@ -157,3 +157,69 @@ TEST(CompositeWaves, LongitudinalSpeedAlongTheFibresOfZeroDegreePly) {
   // The ply is 3.5 times faster along its fibres than across them (sqrt(C11/C22)).
   EXPECT_NEAR(measured / std::sqrt(c.C22 / 1600.0), std::sqrt(c.C11 / c.C22), 0.1);
 }
+
+// Two 0° plies of one wall meet through the contact interface of Figure 2:
+// the upper ply (moving down at v0) strikes the lower one (at rest). Equal
+// impedances: the interface carries σ_yy = −ρ0 c v0/2 (c = sqrt(C22/ρ0)) while
+// they touch; the reflections from the free faces meet at the interface as
+// tension after 2H/c, which the interface cannot carry, so the plies part
+// with their velocities exchanged (upper at rest, lower at v0) and no stress
+// left in either. The interface rows sum the other ply into their density
+// (eq. 1) but not into their velocity gradient; the stored stress must take
+// its bulk part from the same density rate as the EOS, or that difference,
+// times ρ0 c0² (three times C22), is left behind as a spurious mean stress.
+TEST(CompositeWaves, PliesInContactExchangeMomentumAndKeepNoStress) {
+  const double dx = 0.1e-3, width = 6 * dx, H = 60 * dx, v0 = 2.0;
+  ScenarioSpec spec;
+  spec.materials = {grep()};
+  spec.spacing = dx;
+  BodySpec plate = test_support::block("plate", 0, width, 0, 2 * H);
+  plate.layers = {{"upper", 0, H, 0.0}, {"lower", 0, H, 0.0}};  // not bonded: contact
+  spec.bodies = {plate};
+  spec.settings.geometry = {true, 0.0, width};
+  spec.settings.courant = 0.3;
+  auto built = build_scenario(spec);
+  for (std::size_t i = 0; i < built.particles.size(); ++i)
+    if (built.particles.y[i] > H) built.particles.vy[i] = -v0;
+  Simulation sim(std::move(built.model), std::move(built.particles), spec.settings);
+  const cm::LaminaStiffness c = cm::lamina_stiffness(grep().composite);
+  const double rho0 = 1600.0, cL = std::sqrt(c.C22 / rho0);
+  const double sigma_contact = rho0 * cL * 0.5 * v0;  // 4.31 MPa
+
+  auto mean = [&](auto f, double ylo, double yhi) {
+    const ParticleSet& ps = sim.particles();
+    return test_support::mean_over(ps, [&](std::size_t i) { return f(ps, i); },
+                                   [&](std::size_t i) { return ps.y[i] > ylo && ps.y[i] < yhi; });
+  };
+  auto syy = [](const ParticleSet& ps, std::size_t i) { return ps.syy[i] - ps.p[i]; };
+  auto mean_stress = [](const ParticleSet& ps, std::size_t i) {
+    return (ps.sxx[i] + ps.syy[i] + ps.szz[i]) / 3.0 - ps.p[i];
+  };
+
+  // While in contact (front 30 Δx deep): the band 5-20 Δx below the interface.
+  while (sim.time() < 0.5 * H / cL) sim.step();
+  const double s_contact = mean(syy, H - 20 * dx, H - 5 * dx);
+  std::printf("interface stress %.3f MPa (1D impedance %.3f)\n", -s_contact / 1e6, sigma_contact / 1e6);
+  EXPECT_NEAR(-s_contact, sigma_contact, 0.05 * sigma_contact);
+
+  // Well after the parting (2H/c): velocities exchanged, no stress left.
+  while (sim.time() < 3.0 * H / cL) sim.step();
+  // By layer (the upper ply is the body's first layer), not by position.
+  const ParticleSet& ps = sim.particles();
+  auto layer_mean = [&](int layer) {
+    return test_support::mean_over(ps, [&](std::size_t i) { return ps.vy[i]; },
+                                   [&](std::size_t i) { return ps.layer[i] == layer; });
+  };
+  const double v_upper = layer_mean(0), v_lower = layer_mean(1);
+  std::printf("after parting: upper %.3f m/s, lower %.3f m/s (v0 %.1f)\n", v_upper, v_lower, v0);
+  // 10 %: the SPH front rises over a few Δx and trails a dispersive tail, and
+  // the part of the pulse still behind the interface when it parts stays
+  // with the upper ply (6.5 % here; momentum itself is conserved exactly).
+  EXPECT_NEAR(v_upper, 0.0, 0.1 * v0);
+  EXPECT_NEAR(v_lower, -v0, 0.1 * v0);
+  EXPECT_NEAR(v_upper + v_lower, -v0, 1e-3 * v0) << "equal masses: the mean velocity is conserved";
+  double worst = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) worst = std::max(worst, std::abs(mean_stress(ps, i)));
+  std::printf("largest residual mean stress %.3f MPa\n", worst / 1e6);
+  EXPECT_LT(worst, 0.2 * sigma_contact) << "a mean stress left behind at the interface";
+}
