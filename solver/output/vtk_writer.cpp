@@ -34,7 +34,7 @@ struct AppendedArray {
 
 void write_vtu(const std::filesystem::path& file, const ParticleSet& ps, double time) {
   const std::size_t n = ps.size();
-  std::vector<double> points(3 * n), velocity(3 * n), von_mises(n);
+  std::vector<double> points(3 * n), velocity(3 * n), von_mises(n), stress(6 * n);
   std::vector<std::int64_t> connectivity(n), offsets(n);
   std::vector<std::uint8_t> types(n, 1);  // VTK_VERTEX
   for (std::size_t i = 0; i < n; ++i) {
@@ -47,6 +47,11 @@ void write_vtu(const std::filesystem::path& file, const ParticleSet& ps, double 
     const double J2 = 0.5 * (ps.sxx[i] * ps.sxx[i] + ps.syy[i] * ps.syy[i] + ps.szz[i] * ps.szz[i]) +
                       ps.sxy[i] * ps.sxy[i];
     von_mises[i] = std::sqrt(3.0 * J2);
+    // Total Cauchy stress σ = s − P δ (eq. 7), VTK's symmetric order XX YY ZZ XY YZ XZ.
+    stress[6 * i] = ps.sxx[i] - ps.p[i];
+    stress[6 * i + 1] = ps.syy[i] - ps.p[i];
+    stress[6 * i + 2] = ps.szz[i] - ps.p[i];
+    stress[6 * i + 3] = ps.sxy[i];
     connectivity[i] = static_cast<std::int64_t>(i);
     offsets[i] = static_cast<std::int64_t>(i + 1);
   }
@@ -62,6 +67,7 @@ void write_vtu(const std::filesystem::path& file, const ParticleSet& ps, double 
       f64("pressure", ps.p),
       {"type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\"", velocity.data(), 24ull * n},
       f64("von_mises", von_mises),
+      {"type=\"Float64\" Name=\"stress\" NumberOfComponents=\"6\"", stress.data(), 48ull * n},
       f64("plastic_strain", ps.eps_p),
       f64("damage", ps.damage),
       f64("temperature", ps.temperature),

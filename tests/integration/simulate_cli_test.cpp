@@ -183,14 +183,14 @@ long check_vtu(const fs::path& p) {
   const std::size_t underscore = text.find('_', start);
   std::size_t pos = underscore + 1;
   const std::string header = text.substr(0, start);
-  const std::regex array_re(R"re(<DataArray type="(Float64|Int32|Int64|UInt8)" Name="([a-z_]+)"( NumberOfComponents="3")? format="appended" offset="([0-9]+)"/>)re");
+  const std::regex array_re(R"re(<DataArray type="(Float64|Int32|Int64|UInt8)" Name="([a-z_]+)"( NumberOfComponents="([36])")? format="appended" offset="([0-9]+)"/>)re");
   int arrays = 0;
   bool saw_velocity = false, saw_von_mises = false, saw_damage = false;
   for (auto it = std::sregex_iterator(header.begin(), header.end(), array_re); it != std::sregex_iterator(); ++it) {
     const std::string type = (*it)[1];
     const std::size_t width = type == "Float64" || type == "Int64" ? 8 : type == "Int32" ? 4 : 1;
-    const std::size_t comps = (*it)[3].matched ? 3 : 1;
-    EXPECT_EQ(std::stoul((*it)[4]), pos - underscore - 1) << (*it)[2];  // offsets in order
+    const std::size_t comps = (*it)[3].matched ? std::stoul((*it)[4]) : 1;
+    EXPECT_EQ(std::stoul((*it)[5]), pos - underscore - 1) << (*it)[2];  // offsets in order
     std::uint64_t bytes = 0;
     std::memcpy(&bytes, text.data() + pos, sizeof bytes);
     EXPECT_EQ(bytes, width * comps * static_cast<std::size_t>(n)) << (*it)[2];
@@ -200,8 +200,8 @@ long check_vtu(const fs::path& p) {
     saw_damage |= (*it)[2] == "damage";
     ++arrays;
   }
-  // 14 point-data arrays, the points, and the three cell arrays.
-  EXPECT_EQ(arrays, 18) << p;
+  // 15 point-data arrays, the points, and the three cell arrays.
+  EXPECT_EQ(arrays, 19) << p;
   EXPECT_TRUE(saw_velocity && saw_von_mises && saw_damage);
   EXPECT_EQ(text.substr(pos), "\n  </AppendedData>\n</VTKFile>\n") << p;
   return n;
