@@ -53,15 +53,11 @@ endfunction()
 
 # --- solver: the SPH engine (no YAML, SQL or CLI in it) ---------------------
 whipple_glob(SOLVER_SRC solver)
-add_library(whipple_solver STATIC ${SOLVER_SRC})
+configure_file(${CMAKE_SOURCE_DIR}/cmake/git_version.cpp.in ${CMAKE_BINARY_DIR}/generated/git_version.cpp @ONLY)
+add_library(whipple_solver STATIC ${SOLVER_SRC} ${CMAKE_BINARY_DIR}/generated/git_version.cpp)
 target_include_directories(whipple_solver PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(whipple_solver PUBLIC Eigen3::Eigen)
 target_compile_definitions(whipple_solver PUBLIC WHIPPLE_VERSION="${PROJECT_VERSION}")
-# The git version changes with every commit: only the files that print it get
-# it, so a commit does not recompile the whole tree.
-set_source_files_properties(${CMAKE_SOURCE_DIR}/solver/output/run_summary.cpp
-                            ${CMAKE_SOURCE_DIR}/study/orchestrator.cpp
-  PROPERTIES COMPILE_DEFINITIONS WHIPPLE_GIT_VERSION="${WHIPPLE_GIT_VERSION}")
 if(WHIPPLE_OPENMP)
   target_link_libraries(whipple_solver PUBLIC OpenMP::OpenMP_CXX)
 endif()

@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "db/store.h"
+#include "solver/output/run_summary.h"
 #include "study/planner.h"
 #include "study/progress.h"
 
@@ -107,7 +108,7 @@ class DbLock {
   int fd_ = -1;
 };
 
-std::string code_version() { return std::string(WHIPPLE_VERSION) + " (git " + WHIPPLE_GIT_VERSION + ")"; }
+std::string code_version() { return solver::output::version_string(); }
 
 std::string self_binary() {
   std::error_code ec;

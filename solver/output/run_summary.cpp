@@ -31,7 +31,7 @@ double RunRecorder::wall_seconds() const {
 }
 
 std::string version_string() {
-  return std::string(WHIPPLE_VERSION) + " (git " + WHIPPLE_GIT_VERSION + ")";
+  return std::string(WHIPPLE_VERSION) + " (git " + git_version() + ")";
 }
 
 void write_run_summary(std::ostream& out, const Simulation& sim, const RunRecorder& recorder,

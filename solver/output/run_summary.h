@@ -63,6 +63,8 @@ struct RunInfo {
 
 // "0.1.0 (git abc123)".
 std::string version_string();
+// `git describe` of the source tree at configure time (build/generated/git_version.cpp).
+const char* git_version();
 
 // Writes the result document.
 void write_run_summary(std::ostream& out, const Simulation& sim, const RunRecorder& recorder,
