@@ -92,24 +92,37 @@ TEST(PaperType1, PerforatedAt4kms) {
   EXPECT_GT(r.e_max, 0.0);
 }
 
-// Ê_max at 4 km/s from coarse to default to fine. The sensor line lies out
-// of the wall's kernel reach, so the debris-only run (no wall) measures the
-// same incoming flux much more cheaply; the wall runs at coarse and default
-// must agree with their debris-only twins to within 10 % (back-splash from the
-// wall meeting late debris above the line is the only coupling).
+// Ê_max at 4 km/s from coarse to default to fine, debris only (no wall: the
+// free-flight flux on the sensor line, cheap even at fine). With a wall,
+// debris thrown back from the face meets the debris still arriving above the
+// line and slows it, so the wall receives less: at coarse the with-wall run's
+// total energy crossed must not exceed the debris-only one (1 % for the
+// rare particle that crosses twice). Ê(x) is a sum of whole particles (one
+// is ½ ρ0 Δx² V² / w = 1.39 MJ/m² in a 1 mm bin at coarse, 0.087 at fine), so
+// Ê_max converges from above: fine below coarse. The total energy crossed
+// sums all particles and barely depends on resolution (docs/walls.md).
 TEST(PaperType1, EmaxResolutionAt4kms) {
-  double e[3];
+  double e[3], total[3];
   const char* res[3] = {"coarse", "default", "fine"};
   for (int k = 0; k < 3; ++k) {
     const Result r = run_paper(std::string("debris_4kms_") + res[k],
                                kType1 + " --set velocity=4km/s --set wall.type=none --set resolution=" + res[k]);
     ASSERT_EQ(r.status, 0);
     e[k] = r.e_max;
+    total[k] = number(r.json, "energy_crossed_J_per_m");
   }
-  std::printf("[paper] E_max at 4 km/s (debris only): coarse %.4g, default %.4g, fine %.4g MJ/m^2\n",
-              e[0] * 1e-6, e[1] * 1e-6, e[2] * 1e-6);
+  std::printf("[paper] E_max at 4 km/s (debris only): coarse %.4g, default %.4g, fine %.4g MJ/m^2; "
+              "energy crossed %.4g / %.4g / %.4g kJ/m\n",
+              e[0] * 1e-6, e[1] * 1e-6, e[2] * 1e-6, total[0] * 1e-3, total[1] * 1e-3, total[2] * 1e-3);
+  // The energy crossed is a sum over all particles: within 15 % across resolutions.
+  EXPECT_NEAR(total[2], total[1], 0.15 * total[1]);
+  EXPECT_NEAR(total[1], total[0], 0.15 * total[1]);
+  EXPECT_LT(e[2], e[0]) << "Ê_max at fine below coarse: the peak bin holds fewer whole particles";
   const Result wall = run_paper("type1_4kms_coarse", kType1 + " --set velocity=4km/s --set resolution=coarse");
-  EXPECT_NEAR(wall.e_max, e[0], 0.1 * e[0]);
+  const double wall_total = number(wall.json, "energy_crossed_J_per_m");
+  std::printf("[paper] coarse with the wall: E_max %.4g MJ/m^2, energy crossed %.4g kJ/m\n", wall.e_max * 1e-6,
+              wall_total * 1e-3);
+  EXPECT_LE(wall_total, 1.01 * total[0]);
 }
 
 // The graded far field is a shortcut: at coarse resolution the preset's wall
