@@ -124,10 +124,10 @@ TEST(MaterialsIO, TemplateGrEpIsTable2InSI) {
   EXPECT_DOUBLE_EQ(m.jc.room_temperature, 300.0);
 }
 
-TEST(MaterialsIO, MasterCurveCoefficientConvertsFromItsStressUnit) {
-  // ε̄p = A σ̄^n with σ̄ in MPa: A = 2e-10 MPa^-2 is 2e-22 Pa^-2, and both
-  // give ε̄p = 2e-6 at σ̄ = 100 MPa.
-  const std::string text = R"(materials:
+// A Gr/Ep lamina in a materials file; `strength_extra` is one more line of
+// its `strength:` block, line 14 of the text.
+static std::string lamina_yaml(const std::string& strength_extra) {
+  return R"(materials:
   lamina:
     specific_heat: 1 J/(g K)
     eos: {rho0: 1.6 g/cm^3, c0: 4.69 km/s, xi: 1.57, gamma: 0.87}
@@ -140,9 +140,16 @@ TEST(MaterialsIO, MasterCurveCoefficientConvertsFromItsStressUnit) {
       nu12: 0.25
       nu23: 0.38
       a66: 1.4
-      master_curve: {A: 2e-10, n: 2, rate_exponent: 0.1, reference_rate: 1e-3 1/s, stress_unit: MPa}
+      )" + strength_extra + R"(
     failure: {Xt: 1.45 GPa, Xc: 1.45 GPa, Yt: 0.26 GPa, Yc: 1.03 GPa, S12: 0.465 GPa, S23: 0.465 GPa}
 )";
+}
+
+TEST(MaterialsIO, MasterCurveCoefficientConvertsFromItsStressUnit) {
+  // ε̄p = A σ̄^n with σ̄ in MPa: A = 2e-10 MPa^-2 is 2e-22 Pa^-2, and both
+  // give ε̄p = 2e-6 at σ̄ = 100 MPa.
+  const std::string text =
+      lamina_yaml("master_curve: {A: 2e-10, n: 2, rate_exponent: 0.1, reference_rate: 1e-3 1/s, stress_unit: MPa}");
   const ws::YamlDocument doc = ws::YamlDocument::load_string(text, "lamina.yaml");
   const ws::MaterialLibrary lib = ws::read_material_library(doc, doc.root()["materials"]);
   const auto& c = lib.materials.at(0).composite;
@@ -154,27 +161,7 @@ TEST(MaterialsIO, MasterCurveCoefficientConvertsFromItsStressUnit) {
 }
 
 TEST(MaterialsIO, EosSplitIsReadAndAnUnknownOneIsPositioned) {
-  const std::string base = R"(materials:
-  lamina:
-    specific_heat: 1 J/(g K)
-    eos: {rho0: 1.6 g/cm^3, c0: 4.69 km/s, xi: 1.57, gamma: 0.87}
-    strength:
-      model: orthotropic
-      E11: 139 GPa
-      E22: 9.85 GPa
-      G12: 5.25 GPa
-      G23: 3.8 GPa
-      nu12: 0.25
-      nu23: 0.38
-      a66: 1.4
-      eos_split: SPLIT
-    failure: {Xt: 1.45 GPa, Xc: 1.45 GPa, Yt: 0.26 GPa, Yc: 1.03 GPa, S12: 0.465 GPa, S23: 0.465 GPa}
-)";
-  auto with = [&](const std::string& split) {
-    std::string t = base;
-    t.replace(t.find("SPLIT"), 5, split);
-    return t;
-  };
+  auto with = [](const std::string& split) { return lamina_yaml("eos_split: " + split); };
   {
     const ws::YamlDocument doc = ws::YamlDocument::load_string(with("deviatoric"), "lamina.yaml");
     const ws::MaterialLibrary lib = ws::read_material_library(doc, doc.root()["materials"]);
