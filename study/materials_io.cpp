@@ -98,13 +98,9 @@ void read_orthotropic(const YamlDocument& doc, MapReader& r, solver::Material& m
   c.a66 = r.quantity("a66", k::dimensionless);
   if (c.a66 < 0) r.fail(r.get("a66"), "`a66` must not be negative (eq. 17)");
   if (r.has("master_curve")) read_master_curve(doc, r.get("master_curve"), c, m.name);
-  if (r.has("eos_split")) {
-    const YAML::Node node = r.get("eos_split");
-    const std::string split = read_string(doc, node, "`linear_bulk` or `deviatoric`");
-    if (split == "linear_bulk") c.eos_split = solver::CompositeParams::EosSplit::LinearBulk;
-    else if (split == "deviatoric") c.eos_split = solver::CompositeParams::EosSplit::Deviatoric;
-    else doc.fail(node, "expected `linear_bulk` or `deviatoric` for `eos_split`, got `" + split + "`");
-  }
+  // In the order of CompositeParams::EosSplit (docs/materials.md).
+  c.eos_split = static_cast<solver::CompositeParams::EosSplit>(
+      r.choice("eos_split", {"linear_bulk", "deviatoric"}, 0));
 }
 
 void read_max_stress(MapReader& r, solver::Material& m) {

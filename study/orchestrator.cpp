@@ -108,8 +108,6 @@ class DbLock {
   int fd_ = -1;
 };
 
-std::string code_version() { return solver::output::version_string(); }
-
 std::string self_binary() {
   std::error_code ec;
   const auto p = fs::read_symlink("/proc/self/exe", ec);
@@ -194,7 +192,7 @@ int run_study(const StudySpec& spec, const StudyRunOptions& opt, std::ostream& o
     r.spec_hash = spec.hash;
     r.spec_path = spec.file;
     r.spec_text = spec.text;
-    r.code_version = code_version();
+    r.code_version = solver::output::version_string();
     r.id = store.create_study(r);
     study = store.find_study(spec.name);
     if (!opt.quiet) out << "study " << spec.name << ": new, " << spec.series.size() << " series\n";

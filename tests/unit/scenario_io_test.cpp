@@ -174,7 +174,8 @@ TEST(MaterialsIO, EosSplitIsReadAndAnUnknownOneIsPositioned) {
   } catch (const ws::InputError& e) {
     EXPECT_EQ(e.line(), 14) << e.what();
     EXPECT_EQ(e.column(), 18) << e.what();
-    EXPECT_NE(e.message().find("`linear_bulk` or `deviatoric`"), std::string::npos) << e.what();
+    EXPECT_NE(e.message().find("`eos_split` must be one of linear_bulk, deviatoric"), std::string::npos)
+        << e.what();
   }
 }
 
