@@ -16,6 +16,7 @@
 
 #include "db/store.h"
 #include "reports/report.h"
+#include "support/files.h"
 
 namespace fs = std::filesystem;
 using namespace whipple::db;
@@ -24,12 +25,7 @@ namespace {
 
 const std::string kBin = WHIPPLE_BINARY;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using whipple::test_support::slurp;
 
 struct Scratch {
   fs::path dir;

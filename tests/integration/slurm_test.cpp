@@ -31,6 +31,7 @@
 
 #include "db/store.h"
 #include "study/executor.h"
+#include "support/files.h"
 
 namespace fs = std::filesystem;
 using whipple::db::OpenMode;
@@ -41,12 +42,7 @@ namespace {
 const std::string kBin = WHIPPLE_BINARY;
 const fs::path kSource = WHIPPLE_TEST_SOURCE_DIR;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using whipple::test_support::slurp;
 double num(const whipple::db::Cell& c) {
   if (std::holds_alternative<double>(c)) return std::get<double>(c);
   if (std::holds_alternative<std::int64_t>(c)) return double(std::get<std::int64_t>(c));

@@ -22,6 +22,7 @@
 
 #include "db/store.h"
 #include "study/executor.h"
+#include "support/files.h"
 
 namespace fs = std::filesystem;
 using whipple::db::OpenMode;
@@ -48,12 +49,7 @@ struct Result {
   std::string out, err;
 };
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using whipple::test_support::slurp;
 
 // Runs `whipple args...` with extra environment; returns status and output.
 pid_t spawn(const std::vector<std::string>& args, const fs::path& out, const fs::path& err,

@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "db/store.h"
+#include "support/files.h"
 
 namespace fs = std::filesystem;
 using whipple::db::OpenMode;
@@ -23,12 +24,7 @@ using whipple::db::Store;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using whipple::test_support::slurp;
 double num(const whipple::db::Cell& c) {
   if (std::holds_alternative<double>(c)) return std::get<double>(c);
   if (std::holds_alternative<std::int64_t>(c)) return double(std::get<std::int64_t>(c));

@@ -20,6 +20,8 @@
 #include <sstream>
 #include <string>
 
+#include "support/files.h"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -32,12 +34,7 @@ struct Result {
   std::string json;
 };
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using whipple::test_support::slurp;
 
 double number(const std::string& json, const std::string& key) {
   std::smatch m;

@@ -22,6 +22,7 @@
 #include "study/paper_io.h"
 #include "study/scenario_io.h"
 #include "support/paper_materials.h"
+#include "support/files.h"
 
 using namespace whipple::solver;
 using whipple::test_support::paper_aluminium;
@@ -482,12 +483,7 @@ int run_whipple(const std::string& args, std::string& err) {
   return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using whipple::test_support::slurp;
 
 }  // namespace
 

@@ -12,18 +12,14 @@
 
 #include "study/input_error.h"
 #include "study/study_spec.h"
+#include "support/files.h"
 
 using namespace whipple::study;
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using whipple::test_support::slurp;
 
 // A scratch tree with a stand-in for the paper's scenario template, so the
 // study templates resolve `../paper/wall.yaml` whether or not it exists yet.
