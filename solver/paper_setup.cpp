@@ -193,12 +193,19 @@ PaperSetup build_paper_setup(const PaperParams& p) {
   out.sensor.x0 = -half;
   out.sensor.x1 = half;
   out.sensor.bin_width = p.sensor_bin;
+  out.sensor.deposit = p.sensor_deposit;
+  out.sensor.averaging_width = p.sensor_averaging;
   out.sensor.history_bin = p.history_bin;
 
   const double arrival = p.arrival_factor * (p.standoff + Hd) / p.velocity;
-  // The debris-only run keeps the with-wall end time, so its Ê profile is
-  // comparable bin for bin with the run that has the wall.
-  out.end_time = p.end_time > 0 ? p.end_time : arrival + p.wall_time_per_thickness * p.wall_thickness;
+  // The debris-only run keeps the with-wall reference time, so both get the
+  // same hard limit.
+  out.reference_time = arrival + p.wall_time_per_thickness * p.wall_thickness;
+  out.auto_end = !(p.end_time > 0);
+  out.run_end = p.run_end;
+  out.end_time = p.end_time > 0 ? p.end_time
+                 : p.end_limit > 0 ? p.end_limit
+                                   : p.limit_factor * out.reference_time;
   out.outcome = p.outcome;
 
   SimulationSettings& st = s.settings;
@@ -289,6 +296,8 @@ void PaperSummary::write_json(output::JsonWriter& w) const {
   w.field("wall_max_spacing_m", p.resolution.wall_max_spacing);
   w.end_object();
   w.field("end_time_s", setup_.end_time);
+  w.field("end", setup_.auto_end ? "auto" : "fixed");
+  w.field("reference_time_s", setup_.reference_time);
   w.field("sensor_line_y_m", setup_.sensor.y_line);
   w.field("sleep_wall", setup_.sleep_wall);
   if (setup_.sleep_wall && waker_ && waker_->awake()) w.field("wall_woke_s", waker_->wake_time());

@@ -21,6 +21,7 @@
 #include "solver/scenario.h"
 #include "solver/sensors/flux_sensor.h"
 #include "solver/sensors/outcome.h"
+#include "solver/sensors/run_end.h"
 #include "solver/simulation.h"
 
 namespace whipple::solver {
@@ -73,14 +74,22 @@ struct PaperParams {
   PaperResolution resolution = paper_resolution("default");
   bool sleep_wall = true;             // kInactive wall until debris approaches
 
-  // End time: end_time if positive, else
-  //   arrival_factor × (standoff + H_d) / V + wall_time_per_thickness × H_r
-  // (also without a wall, so a debris-only run sees the same flux window).
+  // End time: end_time if positive (a fixed end); else the run ends when
+  // its verdict is settled (run_end, solver/sensors/run_end.h), at the latest
+  // at the hard limit: end_limit if positive, else limit_factor × the
+  // reference time
+  //   t_ref = arrival_factor × (standoff + H_d) / V + wall_time_per_thickness × H_r
+  // (62 µs at 4 km/s and 16 mm: the debris' arrival plus a wall response).
   double end_time = 0;
+  double end_limit = 0;
+  double limit_factor = 3.0;
   double arrival_factor = 1.5;
   double wall_time_per_thickness = 1.5e-3;  // s per metre of H_r: 24 µs for 16 mm
+  RunEndSettings run_end;
 
   double sensor_bin = 1e-3;           // m
+  FluxDeposit sensor_deposit = FluxDeposit::Kernel;
+  double sensor_averaging = 8e-3;     // m; the window of Ê_max and Î_max (docs/walls.md)
   double history_bin = 0.25e-6;       // s
   double sensor_offset = -1;          // m above the top face; < 0: h_debris + h_wall
   double courant = 0.3;               // ω of eq. (23)
@@ -94,7 +103,10 @@ struct PaperSetup {
   WallGeometry wall;
   OutcomeSettings outcome;
   double projectile_side = 0;  // a, m
-  double end_time = 0;         // s
+  double end_time = 0;         // s: the fixed end, or the hard limit of an auto end
+  double reference_time = 0;   // s: t_ref above
+  bool auto_end = true;        // the verdict decides the end (run_end)
+  RunEndSettings run_end;
   bool sleep_wall = true;
   std::vector<std::string> wall_bodies;  // names of the graded bands, centre first
 };

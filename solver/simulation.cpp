@@ -89,6 +89,18 @@ double Simulation::stable_time_step() const {
   return dt;
 }
 
+TimeStepLimiter Simulation::time_step_limiter() const {
+  TimeStepLimiter best;
+  best.dt = std::numeric_limits<double>::max();
+  for (std::size_t i = 0; i < ps_.size(); ++i) {
+    const double c = signal_speed(ps_, model_, i);
+    const double u = std::sqrt(ps_.vx[i] * ps_.vx[i] + ps_.vy[i] * ps_.vy[i]);
+    const double dt = settings_.courant * ps_.h[i] / (c + u);  // eq. (23)
+    if (dt < best.dt) best = {i, dt, c, u};
+  }
+  return best;
+}
+
 void Simulation::check_finite() const {
   const std::size_t n = ps_.size();
   std::size_t bad = n;
@@ -182,13 +194,18 @@ void Simulation::run() {
   const auto start = Clock::now();
   for (auto* o : observers_) o->on_start(*this);
   const double eps = 1e-12 * settings_.end_time;
+  end_reason_ = "end_time";
   while (time_ < settings_.end_time - eps) {
-    if (settings_.max_steps > 0 && steps_ >= settings_.max_steps) break;
+    if (settings_.max_steps > 0 && steps_ >= settings_.max_steps) { end_reason_ = "max_steps"; break; }
     step();
     auto t0 = Clock::now();
     for (auto* o : observers_) o->on_step(*this);
+    std::string stop;
+    for (auto* o : observers_)
+      if (stop.empty()) stop = o->stop_reason();
     timings_.observers += seconds_since(t0);
     wall_seconds_ = seconds_since(start);
+    if (!stop.empty()) { end_reason_ = stop; break; }
   }
   for (auto* o : observers_) o->on_end(*this);
   wall_seconds_ = seconds_since(start);

@@ -60,6 +60,17 @@ class StepObserver {
   virtual void on_start(const Simulation&) {}
   virtual void on_step(const Simulation&) {}
   virtual void on_end(const Simulation&) {}
+  // Non-empty when the run should end after this step (a settled verdict);
+  // asked after every step, once all observers have seen it.
+  virtual std::string stop_reason() const { return {}; }
+};
+
+// The particle that sets the step of eq. (23), and its terms.
+struct TimeStepLimiter {
+  std::size_t index = 0;
+  double dt = 0;           // s, ω h / (c_signal + |u|)
+  double signal_speed = 0; // m/s
+  double speed = 0;        // |u|, m/s
 };
 
 // Changes the particle set between steps (generation and merger, section 2.5
@@ -81,12 +92,17 @@ class Simulation {
  public:
   Simulation(Model model, ParticleSet particles, SimulationSettings settings);
 
-  // Runs until end_time (or max_steps); observers see every step.
+  // Runs until end_time, max_steps or an observer's stop_reason(); observers
+  // see every step. end_reason() then says which: "end_time", "max_steps" or
+  // the observer's reason.
   void run();
+  const std::string& end_reason() const { return end_reason_; }
   // One RK4 step with Δt from eq. (23); returns Δt.
   double step();
   // Δt of eq. (23) for the current state (requires a current EOS state).
   double stable_time_step() const;
+  // The particle behind stable_time_step() (a serial pass: for diagnostics).
+  TimeStepLimiter time_step_limiter() const;
 
   ParticleSet& particles() { return ps_; }
   const ParticleSet& particles() const { return ps_; }
@@ -147,6 +163,7 @@ class Simulation {
   ConservationTotals initial_, removed_;
   double time_ = 0, last_dt_ = 0;
   long steps_ = 0;
+  std::string end_reason_;
   std::uint64_t pair_interactions_ = 0, particle_evaluations_ = 0;
   SimulationTimings timings_;
   double wall_seconds_ = 0;

@@ -111,6 +111,10 @@ void read_max_stress(MapReader& r, solver::Material& m) {
   c.Yc = r.positive("Yc", k::pressure);
   c.S12 = r.positive("S12", k::pressure);
   c.S23 = r.positive("S23", k::pressure);
+  // One dimensionless knob on all six strengths, for sensitivity studies and
+  // calibration (docs/materials.md "Strength scale").
+  const double scale = r.positive("scale", k::dimensionless, 1.0);
+  for (double* v : {&c.Xt, &c.Xc, &c.Yt, &c.Yc, &c.S12, &c.S23}) *v *= scale;
   c.compressive_failure = r.boolean("compressive_failure", true);  // docs/materials.md
 }
 

@@ -9,6 +9,8 @@
 
 #include "solver/adaptivity/adaptivity_summary.h"
 #include "solver/adaptivity/particle_adaptivity.h"
+#include "solver/sensors/run_end.h"
+#include "solver/sensors/time_step_history.h"
 #include "solver/sensors/wall_summary.h"
 
 namespace whipple::study {
@@ -262,18 +264,44 @@ PaperInput read_paper_input(const YamlDocument& doc, const YAML::Node& main) {
   if (r.has("time")) {
     MapReader t(doc, r.get("time"), "`time`");
     if (t.has("end") && !is_auto(t.get("end"))) p.end_time = t.positive("end", k::time);
+    if (t.has("limit") && !is_auto(t.get("limit"))) p.end_limit = t.positive("limit", k::time);
+    p.limit_factor = t.positive("limit_factor", k::dimensionless, p.limit_factor);
     p.arrival_factor = t.positive("arrival_factor", k::dimensionless, p.arrival_factor);
     p.wall_time_per_thickness = t.quantity("wall_time", kTimePerLength, p.wall_time_per_thickness);
     if (p.wall_time_per_thickness < 0) t.fail(t.get("wall_time"), "`wall_time` must not be negative");
+    solver::RunEndSettings& e = p.run_end;
+    e.check_interval = t.positive("settle_check_every", k::time, e.check_interval);
+    e.zone_half_width = t.positive("zone_half_width", k::length, e.zone_half_width);
+    e.settle_fraction = t.positive("settle_fraction", k::dimensionless, e.settle_fraction);
+    e.flux_fraction = t.positive("flux_fraction", k::dimensionless, e.flux_fraction);
+    for (const char* key : {"settle_fraction", "flux_fraction"})
+      if (t.has(key) && t.quantity(key, k::dimensionless) >= 1.0)
+        t.fail(t.get(key), std::string("`") + key + "` must be less than 1");
+    e.failure_growth = t.quantity("failure_growth", k::dimensionless, e.failure_growth);
+    if (e.failure_growth < 0) t.fail(t.get("failure_growth"), "`failure_growth` must not be negative");
+    e.quiet_time = t.quantity("quiet_time", k::time, e.quiet_time);
+    if (e.quiet_time < 0) t.fail(t.get("quiet_time"), "`quiet_time` must not be negative");
+    e.stop_on_perforation = t.boolean("stop_on_perforation", e.stop_on_perforation);
+    e.perforation_hold = t.quantity("perforation_hold", k::time, e.perforation_hold);
+    if (e.perforation_hold < 0) t.fail(t.get("perforation_hold"), "`perforation_hold` must not be negative");
     p.courant = t.positive("courant", k::dimensionless, p.courant);
     if (p.courant > 1.0) t.fail(t.get("courant"), "`courant` (ω of eq. 23) must not exceed 1");
     in.output_every = t.positive("output_every", k::time, 0.0);
+    in.step_history_every = t.positive("step_history_every", k::time, in.step_history_every);
     t.finish();
   }
   if (r.has("sensor")) {
     MapReader s(doc, r.get("sensor"), "`sensor`");
     p.sensor_bin = s.positive("bin_width", k::length, p.sensor_bin);
     p.history_bin = s.positive("history_bin", k::time, p.history_bin);
+    p.sensor_deposit = s.choice("deposit", {"kernel", "particle"}, 0) == 0 ? solver::FluxDeposit::Kernel
+                                                                           : solver::FluxDeposit::Particle;
+    if (s.has("averaging_width")) {
+      p.sensor_averaging = s.quantity("averaging_width", k::length);
+      if (p.sensor_averaging < 0) s.fail(s.get("averaging_width"), "`averaging_width` must not be negative");
+      if (p.sensor_averaging > p.wall_width)
+        s.fail(s.get("averaging_width"), "`averaging_width` must not exceed the wall's width");
+    }
     if (s.has("offset") && !is_auto(s.get("offset"))) {
       p.sensor_offset = s.quantity("offset", k::length);
       if (p.sensor_offset < 0) s.fail(s.get("offset"), "`offset` must not be negative");
@@ -353,7 +381,7 @@ LoadedScenario read_paper_scenario(const YamlDocument& doc, const YAML::Node& ma
   out.spec = setup.scenario;
   MapReader names(doc, main, "`paper`");
   if (names.has("name")) out.spec.name = names.string("name");
-  out.output_every = in.output_every > 0 ? in.output_every : setup.end_time / 10;
+  out.output_every = in.output_every > 0 ? in.output_every : setup.reference_time / 10;
   // Solver geometry errors name bodies: point them at the keys that size them.
   out.named.emplace_back("projectile", doc.position(main["projectile"]["mass"]));
   out.named.emplace_back("shield", doc.position(main["shield"]["thickness"]));
@@ -364,18 +392,29 @@ LoadedScenario read_paper_scenario(const YamlDocument& doc, const YAML::Node& ma
   const bool adapt = in.adaptivity;
   const solver::AdaptivitySettings adapt_settings = in.adaptivity_settings;
   const double check_every = in.check_every;
-  out.extras.push_back([setup, params, adapt, adapt_settings, check_every](solver::Simulation& sim, RunExtras& ex) {
+  const double step_every = in.step_history_every;
+  out.extras.push_back([setup, params, adapt, adapt_settings, check_every, step_every](solver::Simulation& sim,
+                                                                                       RunExtras& ex) {
     if (setup.sleep_wall) solver::put_wall_to_sleep(sim.particles(), sim.model());
     auto waker = std::make_shared<solver::WallWaker>(sim);
     ex.observers.push_back(waker);
     auto sensor = std::make_shared<solver::DebrisFluxSensor>(setup.sensor);
     ex.observers.push_back(sensor);
     ex.contributors.push_back(std::make_shared<solver::FluxSummary>(sensor));
+    std::shared_ptr<solver::OutcomeMonitor> monitor;
     if (setup.has_wall) {
-      auto monitor = std::make_shared<solver::OutcomeMonitor>(setup.wall, setup.outcome, check_every);
+      monitor = std::make_shared<solver::OutcomeMonitor>(setup.wall, setup.outcome, check_every);
       ex.observers.push_back(monitor);
       ex.contributors.push_back(monitor);
     }
+    if (setup.auto_end) {  // after the sensor and the monitor: it reads both
+      auto end = std::make_shared<solver::RunEndMonitor>(setup.run_end, setup.wall, setup.sensor, sensor, monitor);
+      ex.observers.push_back(end);
+      ex.contributors.push_back(end);
+    }
+    auto steps = std::make_shared<solver::TimeStepHistory>(step_every);
+    ex.observers.push_back(steps);
+    ex.contributors.push_back(steps);
     if (adapt) {
       auto a = std::make_shared<solver::ParticleAdaptivity>(adapt_settings);
       ex.adapter = a;

@@ -33,6 +33,7 @@ struct PaperInput {
   solver::PaperParams params;
   double output_every = 0;     // s
   double check_every = 0;      // s, outcome checks
+  double step_history_every = 0.5e-6;  // s, samples of the time step
   bool adaptivity = true;
   solver::AdaptivitySettings adaptivity_settings;
 };

@@ -9,6 +9,13 @@ namespace {
 double seconds_between(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
+// ", dt 9.9e-09 s": the last step, so a collapsing step shows in the log.
+std::string step_text(const solver::Simulation& sim) {
+  if (sim.step_count() == 0) return {};
+  char buf[48];
+  std::snprintf(buf, sizeof buf, ", dt %.2g s", sim.last_time_step());
+  return buf;
+}
 }  // namespace
 
 bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }
@@ -66,10 +73,10 @@ void ProgressObserver::print(const solver::Simulation& sim, bool force) {
   if (mode_ == Mode::Terminal) {
     if (!force && seconds_between(last_print_, now) < min_interval_) return;
     // \x1b[K clears what a longer previous line left behind.
-    std::fprintf(out_, "\r%s\x1b[K", report(sim.time(), end, sim.step_count(), wall).c_str());
+    std::fprintf(out_, "\r%s\x1b[K", (report(sim.time(), end, sim.step_count(), wall) + step_text(sim)).c_str());
     line_open_ = true;
   } else {
-    std::fprintf(out_, "%s\n", report(sim.time(), end, sim.step_count(), wall).c_str());
+    std::fprintf(out_, "%s\n", (report(sim.time(), end, sim.step_count(), wall) + step_text(sim)).c_str());
   }
   std::fflush(out_);
   last_print_ = now;
@@ -81,6 +88,10 @@ void ProgressObserver::on_step(const solver::Simulation& sim) {
     return;
   }
   const double end = sim.settings().end_time;
+  // A line per tenth of the run, and one a minute between them (a run that
+  // slows down still shows that it lives, and where its time step went).
+  const bool minute = seconds_between(last_print_, std::chrono::steady_clock::now()) >= 60.0;
+  if (minute) { print(sim, true); return; }
   if (!(end > 0) || next_tenth_ > 10 || sim.time() < end * next_tenth_ / 10.0 * (1 - 1e-12)) return;
   while (next_tenth_ <= 10 && sim.time() >= end * next_tenth_ / 10.0 * (1 - 1e-12)) ++next_tenth_;
   print(sim, true);

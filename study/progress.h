@@ -2,7 +2,8 @@
 // Progress of one run on stderr. On a terminal: one line, rewritten in place
 // (\r) at most a few times per second, with simulated time / end time, steps
 // per second and the estimated time left. Elsewhere (a log file, a pipe):
-// one line per tenth of the run.
+// one line per tenth of the run and one a minute between them. Each line
+// ends with the last time step.
 #include <chrono>
 #include <cstdio>
 #include <string>

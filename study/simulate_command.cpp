@@ -132,7 +132,7 @@ int simulate_loaded(const LoadedScenario& scenario, const fs::path& out, const R
   try {
     sim->run();
     const double end = scenario.spec.settings.end_time;
-    if (sim->time() < end * (1 - 1e-12)) {
+    if (sim->end_reason() == "max_steps") {
       info.status = "failed";
       info.message = "stopped at the step limit (time.max_steps = " +
                      std::to_string(scenario.spec.settings.max_steps) + ") at t = " +

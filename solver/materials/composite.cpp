@@ -47,6 +47,16 @@ double max_longitudinal_modulus(const CompositeParams& p) noexcept {
   }
 }
 
+double in_plane_longitudinal_modulus(const CompositeParams& p, PlyOrientation o) noexcept {
+  try {
+    const LaminaStiffness c = lamina_stiffness(p);
+    // A 90° ply's fibres run along z: both in-plane directions are transverse.
+    return o == PlyOrientation::FibreX ? std::max(c.C11, c.C22) : c.C22;
+  } catch (...) {
+    return 0.0;
+  }
+}
+
 PlyTensor to_ply(PlyOrientation o, double xx, double yy, double xy, double zz,
                  bool engineering_shear) {
   const double shear = engineering_shear ? 2.0 * xy : xy;

@@ -35,6 +35,10 @@ LaminaStiffness lamina_stiffness(const CompositeParams& p);
 // max(C11, C22): the stiffest longitudinal (uniaxial-strain) modulus, for the
 // time step; 0 for constants that are not positive definite (never throws).
 double max_longitudinal_modulus(const CompositeParams& p) noexcept;
+// The stiffest uniaxial-strain modulus within the x-y plane of a ply of
+// orientation o: max(C11, C22) for 0°, C22 for 90° (fibres along z). What a
+// plane-strain wave in that ply can see; 0 if not positive definite.
+double in_plane_longitudinal_modulus(const CompositeParams& p, PlyOrientation o) noexcept;
 
 // A symmetric in-plane tensor in ply axes: normal components and the
 // in-plane shear (σ12 for 0°, σ23 for 90°; engineering strain rate γ̇ for

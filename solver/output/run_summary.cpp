@@ -71,6 +71,7 @@ void write_run_summary(std::ostream& out, const Simulation& sim, const RunRecord
   w.field("steps", sim.step_count());
   w.field("end_time_s", sim.time());
   w.field("requested_end_time_s", sim.settings().end_time);
+  w.field("end_reason", sim.end_reason());
   w.field("wall_seconds", wall);
 
   // Names of the material indices the VTK frames carry (the reports colour

@@ -68,6 +68,12 @@ CompositeTables composite_tables(const Model& model) {
   return t;
 }
 
+// ρ/ρ0 for a failed (fibre or matrix) ply particle that has opened up, else 1.
+double opened_ply_scale(const ParticleSet& ps, const Material& mat, std::size_t i) {
+  const bool cracked = ps.flags[i] & (kFibreFailed | kMatrixFailed);
+  return cracked && ps.rho[i] < mat.eos.rho0 ? ps.rho[i] / mat.eos.rho0 : 1.0;
+}
+
 // Orthotropic lamina, eq. (12) in ply axes. The stored stress is s = σ + P δ
 // with P the Mie-Grüneisen pressure (20)-(22). Its rate is the ply's full
 // elasto-plastic stress rate less the EOS's linear bulk term a1 η̇ δ
@@ -91,6 +97,15 @@ void orthotropic_stress_rate(const ParticleSet& ps, const Material& mat,
   composite::ply_stress_rate(C, mat.composite, o, s, e, ps.eps_p[i], r);
   double rxx, ryy, rxy, rzz;
   composite::from_ply(o, r, rxx, ryy, rxy, rzz);
+  // A ply that has cracked (fibre or matrix failure) and opened up (ρ < ρ0)
+  // carries what it still carries over the larger area of its particle: the
+  // load-bearing material fills ρ/ρ0 of it, so its stiffness is (ρ/ρ0) C.
+  // Intact plies keep Table 2's C (they fail long before ρ departs from ρ0
+  // by a percent in tension). Without this the wave speed sqrt(C/ρ) of an
+  // opened particle grows without bound and collapses the time step
+  // (docs/materials.md "Where the stress lives").
+  const double scale = opened_ply_scale(ps, mat, i);
+  rxx *= scale; ryy *= scale; rxy *= scale; rzz *= scale;
   const double a1 = mat.eos.rho0 * mat.eos.c0 * mat.eos.c0;
   // ṡ = σ̇ + Ṗ_lin δ with Ṗ_lin = a1 η̇ = a1 ρ̇/ρ0, so that σ̇ = ṡ − Ṗ δ = C ε̇.
   // ρ̇ is the continuity equation's own rate (eq. 1), the one the EOS's ρ
@@ -243,11 +258,14 @@ double signal_speed(const ParticleSet& ps, const Model& model, std::size_t i) {
   // step of eq. (23) towards zero.)
   if (mat.strength == StrengthModel::JohnsonCook && !(ps.flags[i] & (kFailed | kMelted)))
     extra = 4.0 / 3.0 * mat.jc.shear_modulus;
-  else if (mat.strength == StrengthModel::Orthotropic) {
-    // The stiffest longitudinal modulus of the ply (the fibre direction) is
-    // carried by the EOS's a1 = ρ0 c0² plus the stored-stress part C − a1.
-    extra = std::max(0.0, composite::max_longitudinal_modulus(mat.composite) -
-                              mat.eos.rho0 * mat.eos.c0 * mat.eos.c0);
+  else if (mat.strength == StrengthModel::Orthotropic && !(ps.flags[i] & kFailed)) {
+    // The ply's stiffest in-plane longitudinal modulus is carried by the
+    // EOS's a1 = ρ0 c0² plus the stored-stress part C − a1, scaled by ρ/ρ0
+    // once a cracked ply has opened up (orthotropic_stress_rate).
+    const auto o = composite::ply_orientation(model.layers[ps.layer[i]].ply_angle_deg);
+    const double stored = composite::in_plane_longitudinal_modulus(mat.composite, o) -
+                          mat.eos.rho0 * mat.eos.c0 * mat.eos.c0;
+    extra = std::max(0.0, stored) * opened_ply_scale(ps, mat, i);
   }
   return std::sqrt(c * c + extra / ps.rho[i]);
 }

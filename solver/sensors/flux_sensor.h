@@ -1,17 +1,32 @@
 #pragma once
-// Debris kinetic-energy flux on the rear wall's top surface (SPEC.md "What the
-// rear wall feels"; the paper's Ê, section 3.2).
+// Debris load on the rear wall's top surface: the paper's kinetic-energy
+// fluence Ê (section 3.2) and, beside it, the areal impulse Î
+// (docs/walls.md "Debris flux sensor").
 //
 // A horizontal sensor line y = y_line spans [x0, x1] and is divided into bins
 // of width w. Each time a particle that is not part of the rear wall crosses
 // the line towards the wall (y_start > y_line ≥ y_end over one step), its
-// kinetic energy per metre of depth, ½ m′|u|², is added to the bin where it
-// crossed, divided by the bin's area per metre of depth (w × 1 m):
-//   Ê(x_k) = Σ_crossings ½ m′|u|² / w            [J/m²]
-// Ê_max is the largest bin and e_max_x its centre. A particle that crosses
-// down, comes back up and crosses down again counts at every downward
-// crossing; upward crossings add nothing. The same energies, binned by the
-// crossing time and divided by the time-bin width, give the flux history
+// kinetic energy per metre of depth, ½ m′|u|², and its momentum towards the
+// wall, m′|u_y|, are deposited along x around the crossing point x_c:
+//   - deposit `kernel` (default): with the weights of the particle's own
+//     kernel projected on the line, W₁(x − x_c, h) = ∫ W(x − x_c, y, h) dy.
+//     For a particle in straight flight this is exactly the SPH estimate of
+//     the flux of its energy through the line (∫ dt ε v_y with
+//     ε = Σ ½ m′u² W), so Ê(x) is the SPH estimate of a continuous fluence;
+//   - deposit `particle`: all of it into the bin where it crossed.
+//   Ê(x_k) = Σ_crossings ½ m′|u|² · w_k / (w × 1 m)     [J/m²]
+//   Î(x_k) = Σ_crossings m′|u_y|  · w_k / (w × 1 m)     [N s/m²]
+// with w_k the crossing's weight in bin k (Σ_k w_k = 1).
+//
+// Ê_max and Î_max are the maxima of the profiles averaged over a window of
+// `averaging_width` (a whole number of bins; one bin when the width is not
+// wider than a bin): far from the shield the debris cloud is a spray of
+// fragments millimetres apart, and the averaged maximum is the load a wall
+// feels over that width. The one-bin maxima are kept too.
+//
+// A particle that crosses down, comes back up and crosses down again counts at
+// every downward crossing; upward crossings add nothing. The energies, binned
+// by crossing time and divided by the time-bin width, give the flux history
 // (power per metre of depth, W/m).
 #include <cstddef>
 #include <vector>
@@ -22,11 +37,34 @@
 
 namespace whipple::solver {
 
+enum class FluxDeposit { Particle, Kernel };
+
 struct FluxSensorSettings {
   double y_line = 0;             // m
   double x0 = -0.2, x1 = 0.2;    // m, the span of the line
-  double bin_width = 1e-3;       // m (SPEC.md default 1 mm)
+  double bin_width = 1e-3;       // m (default 1 mm, the paper's bin)
   double history_bin = 0.25e-6;  // s, width of the flux-history bins
+  FluxDeposit deposit = FluxDeposit::Kernel;
+  double averaging_width = 0;    // m; Ê_max, Î_max over this window (≤ bin: one bin)
+};
+
+// The cumulative weight of the cubic B-spline projected on a line,
+// F(u) = ∫_{−2}^{u} W₁(s, 1) ds for u in units of h: 0 at u ≤ −2, 1 at u ≥ 2.
+double projected_kernel_cdf(double u);
+
+// Largest mean of `window` consecutive values (window ≥ 1) and the index of
+// the first value of that run.
+struct WindowMax {
+  double value = 0;
+  int first = 0;
+};
+WindowMax window_maximum(const std::vector<double>& profile, int window);
+
+// One downward crossing, as recorded.
+struct FluxCrossing {
+  double t = 0, x = 0, h = 0;   // s, m, m
+  double energy = 0;            // ½ m′|u|², J/m
+  double impulse = 0;           // m′|u_y|, N s/m
 };
 
 class DebrisFluxSensor : public StepObserver {
@@ -48,24 +86,44 @@ class DebrisFluxSensor : public StepObserver {
   int bin_count() const { return static_cast<int>(fluence_.size()); }
   double bin_width() const { return bin_w_; }       // exact fit of the span
   double bin_center(int k) const { return settings_.x0 + (k + 0.5) * bin_w_; }
+  int averaging_bins() const { return window_; }    // bins in the averaging window
   const std::vector<double>& fluence() const { return fluence_; }  // Ê per bin, J/m²
-  double e_max() const;      // J/m²
-  double e_max_x() const;    // m, centre of the bin holding Ê_max
+  const std::vector<double>& impulse() const { return impulse_; }  // Î per bin, N s/m²
+
+  // Maxima over the averaging window (`window_bins` bins; 0 = the settings').
+  double e_max(int window_bins = 0) const;   // J/m²
+  double e_max_x(int window_bins = 0) const; // m, centre of the window
+  double i_max(int window_bins = 0) const;   // N s/m²
+  double i_max_x(int window_bins = 0) const; // m
+  // Largest energy per area and time over any averaging window and history
+  // bin, W/m².
+  double peak_areal_power() const;
+
   // Flux history: bin k covers [k, k+1) × history_bin.
   const std::vector<double>& history_energy() const { return history_; }  // J/m per bin
   std::vector<double> history_times() const;   // bin centres, s
   std::vector<double> history_power() const;   // W/m
-  long crossings() const { return crossings_; }
+  long crossings() const { return static_cast<long>(events_.size()); }
+  const std::vector<FluxCrossing>& crossing_events() const { return events_; }
   double energy_crossed() const { return energy_in_; }      // J/m, inside the span
   double energy_outside() const { return energy_out_; }     // J/m, crossed beyond the span
+  double impulse_crossed() const { return impulse_in_; }    // N s/m, inside the span
+  double last_crossing_time() const { return last_t_; }     // s; < 0 before the first
 
  private:
+  // Adds `weight_total` × the crossing's weights into `bins`; returns the
+  // share that fell inside the span.
+  double deposit(const FluxCrossing& c, double amount, std::vector<double>& bins) const;
+  double window_position_x(int first, int window) const;
+
   FluxSensorSettings settings_;
   double bin_w_ = 0;
-  std::vector<double> fluence_, history_;
+  int window_ = 1;
+  std::vector<double> fluence_, impulse_, history_;
   std::vector<char> counted_;  // per particle, rebuilt when the set changes
-  long crossings_ = 0;
-  double energy_in_ = 0, energy_out_ = 0;
+  std::vector<FluxCrossing> events_;
+  double energy_in_ = 0, energy_out_ = 0, impulse_in_ = 0;
+  double last_t_ = -1;
 };
 
 // 1 for every particle that does not belong to a body of role Wall.

@@ -1,28 +1,53 @@
 #include "solver/sensors/wall_summary.h"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace whipple::solver {
 
 void FluxSummary::write_json(output::JsonWriter& w) const {
   const DebrisFluxSensor& s = *sensor_;
+  const FluxSensorSettings& st = s.settings();
   w.field("e_max_J_per_m2", s.e_max());
   w.field("e_max_x_m", s.e_max_x());
+  w.field("i_max_N_s_per_m2", s.i_max());
+  w.field("i_max_x_m", s.i_max_x());
+  w.field("peak_areal_power_W_per_m2", s.peak_areal_power());
   w.key("fluence_profile");
   w.begin_object();
+  w.field("deposit", st.deposit == FluxDeposit::Kernel ? "kernel" : "particle");
   w.field("bin_width_m", s.bin_width());
-  w.field("y_line_m", s.settings().y_line);
+  w.field("averaging_width_m", s.averaging_bins() * s.bin_width());
+  w.field("y_line_m", st.y_line);
   std::vector<double> x(s.bin_count());
   for (int k = 0; k < s.bin_count(); ++k) x[k] = s.bin_center(k);
   w.field("x_m", x);
   w.field("E_J_per_m2", s.fluence());
+  w.field("I_N_s_per_m2", s.impulse());
+  w.field("e_max_bin_J_per_m2", s.e_max(1));
+  w.field("i_max_bin_N_s_per_m2", s.i_max(1));
+  // The maxima over a ladder of windows, for resolution studies: the same
+  // run read at 1, 2, 4, 8 and 16 mm (whole bins).
+  std::vector<double> widths, e_by, i_by;
+  for (double width : {1e-3, 2e-3, 4e-3, 8e-3, 16e-3}) {
+    const int bins = std::max(1, static_cast<int>(std::lround(width / s.bin_width())));
+    if (bins > s.bin_count()) break;
+    widths.push_back(bins * s.bin_width());
+    e_by.push_back(s.e_max(bins));
+    i_by.push_back(s.i_max(bins));
+  }
+  w.field("window_m", widths);
+  w.field("e_max_by_window_J_per_m2", e_by);
+  w.field("i_max_by_window_N_s_per_m2", i_by);
   w.field("crossings", static_cast<long long>(s.crossings()));
   w.field("energy_crossed_J_per_m", s.energy_crossed());
   w.field("energy_outside_span_J_per_m", s.energy_outside());
+  w.field("impulse_crossed_N_s_per_m", s.impulse_crossed());
   w.end_object();
   w.key("flux_history");
   w.begin_object();
-  w.field("bin_s", s.settings().history_bin);
+  w.field("bin_s", st.history_bin);
   w.field("t_s", s.history_times());
   w.field("power_W_per_m", s.history_power());
   w.end_object();

@@ -25,13 +25,26 @@ paper:
     bond: bonded                   # bonded | contact: the hybrid's plate-laminate interface
   resolution: default              # coarse | default | fine (docs/walls.md "Resolution")
   time:
-    end: auto                      # auto: arrival_factor × (standoff + H_d) / V + wall_time × H_r
-    arrival_factor: 1.5
+    end: auto                      # auto: until the verdict is settled (docs/walls.md "End time"); or a fixed time
+    limit: auto                    # hard limit of an auto end; auto: limit_factor × t_ref
+    limit_factor: 3
+    arrival_factor: 1.5            # t_ref = arrival_factor × (standoff + H_d) / V + wall_time × H_r
     wall_time: 1.5 us/mm           # per mm of wall thickness
+    settle_fraction: 0.5           # zone kinetic energy below this × its peak ...
+    failure_growth: 0.05           # ... the loose wall particles grow by at most this share ...
+    quiet_time: 10 us              # ... and the damage gets no deeper, for this long
+    flux_fraction: 0.01            # debris still on its way below this × the energy crossed
+    zone_half_width: 50 mm         # the impact zone whose kinetic energy is watched
+    settle_check_every: 0.5 us
+    stop_on_perforation: true      # false: a perforated run goes on to the hard limit
+    perforation_hold: 2 us         # P must persist this long before the run stops
     courant: 0.3                   # ω of eq. (23)
-    output_every: 5 us             # VTK frames
+    output_every: 6 us             # VTK frames
+    step_history_every: 0.5 us     # samples of the time step and the particle that sets it
   sensor:
     bin_width: 1 mm                # Ê bins along the top face
+    deposit: kernel                # kernel: each crossing spread by its own kernel; particle: one bin
+    averaging_width: 8 mm          # Ê_max and Î_max: maxima of the profiles averaged over this width
     history_bin: 0.25 us           # flux-history bins
     offset: auto                   # line height above the top face; auto: h_debris + h_wall
   outcome:                         # thresholds of the P / SP / NP classifier

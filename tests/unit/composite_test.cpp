@@ -322,6 +322,32 @@ TEST(CompositeTimeStep, SignalSpeedIsTheFibreLongitudinalSpeed) {
   EXPECT_NEAR(signal_speed(mp.particles(), mp.model(), 0), expect, 1e-3 * expect);
 }
 
+TEST(CompositeTimeStep, ANinetyDegreePlyHasOnlyTransverseWavesInThePlane) {
+  // Fibres along z: both in-plane directions are transverse, C22 = 11.6 GPa,
+  // below the EOS's a1 = ρ0 c0² = 35.2 GPa, so nothing adds to the EOS's c.
+  const Material m = grep();
+  MaterialPoint mp(m, 90.0);
+  EXPECT_DOUBLE_EQ(signal_speed(mp.particles(), mp.model(), 0), mp.particles().c[0]);
+}
+
+TEST(CompositeTimeStep, ACrackedPlyThatOpenedUpKeepsItsWaveSpeedBounded) {
+  // A 0° ply whose matrix has cracked, opened to ρ0/8: its stored stiffness
+  // is (ρ/ρ0)(C11 − a1), so its wave-speed share is (C11 − a1)/ρ0, as at
+  // rest, not (C11 − a1)/ρ (eight times larger).
+  const Material m = grep();
+  MaterialPoint mp(m, 0.0);
+  ParticleSet ps = mp.particles();
+  ps.rho[0] = m.eos.rho0 / 8;
+  ps.flags[0] |= kMatrixFailed;
+  update_eos(ps, mp.model());
+  const double a1 = m.eos.rho0 * m.eos.c0 * m.eos.c0;
+  const double share = (141.0147e9 - a1) / m.eos.rho0;
+  EXPECT_NEAR(signal_speed(ps, mp.model(), 0), std::sqrt(ps.c[0] * ps.c[0] + share), 1e-3 * std::sqrt(share));
+  // Intact at the same density (not a state the lamina reaches) it would not be scaled.
+  ps.flags[0] = 0;
+  EXPECT_NEAR(signal_speed(ps, mp.model(), 0), std::sqrt(ps.c[0] * ps.c[0] + 8 * share), 1e-3 * std::sqrt(share));
+}
+
 TEST(CompositeSplit, UniaxialStrainAcrossTheFibresFollowsEachSplit) {
   // A 0° ply compressed across its fibres (ε_yy only, 1e-5, elastic; the
   // master curve's plastic strain at these stresses is ~1e-17).

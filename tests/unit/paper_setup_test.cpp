@@ -140,8 +140,17 @@ TEST(PaperSetup, GeometryOfFigure1) {
   EXPECT_NEAR(s.sensor.y_line, r.h_over_dx * (r.debris_spacing + r.wall_spacing), tol);
   EXPECT_NEAR(s.sensor.x1 - s.sensor.x0, 0.400, tol);
   EXPECT_DOUBLE_EQ(s.sensor.bin_width, 1e-3);
-  // End time: 1.5 × (100 + 1.4) mm / 4 km/s + 1.5 µs/mm × 16 mm = 38.025 + 24 µs.
-  EXPECT_NEAR(s.end_time, 62.025e-6, 1e-12);
+  // Reference time: 1.5 × (100 + 1.4) mm / 4 km/s + 1.5 µs/mm × 16 mm =
+  // 38.025 + 24 µs; the auto end's hard limit is three times it.
+  EXPECT_NEAR(s.reference_time, 62.025e-6, 1e-12);
+  EXPECT_TRUE(s.auto_end);
+  EXPECT_NEAR(s.end_time, 3 * 62.025e-6, 1e-12);
+  EXPECT_NEAR(s.scenario.settings.end_time, s.end_time, 1e-15);
+  // A fixed end replaces both.
+  p.end_time = 50e-6;
+  const PaperSetup fixed = build_paper_setup(p);
+  EXPECT_FALSE(fixed.auto_end);
+  EXPECT_DOUBLE_EQ(fixed.end_time, 50e-6);
 }
 
 TEST(PaperSetup, LayerThicknessesAndMassesOfEachType) {
@@ -268,7 +277,8 @@ TEST(PaperSetup, DebrisOnlyHasTheSensorLineAndNoWall) {
   EXPECT_EQ(body_mass(b, BodyRole::Wall), 0.0);
   EXPECT_FALSE(s.has_wall);
   EXPECT_GT(s.sensor.y_line, 0.0);
-  EXPECT_NEAR(s.end_time, 62.025e-6, 1e-12);  // the with-wall end time: the same flux window
+  // The with-wall reference time, so both get the same hard limit.
+  EXPECT_NEAR(s.reference_time, 62.025e-6, 1e-12);
 }
 
 // The sleeping wall is exact: a small shot (projectile on a thin plate, a

@@ -1,0 +1,110 @@
+// When a run may end (solver/sensors/run_end.h): the decision on a sequence
+// of measured states, against the rule written there.
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "solver/sensors/run_end.h"
+
+using namespace whipple::solver;
+
+namespace {
+
+FluxSensorSettings line() {
+  FluxSensorSettings s;
+  s.x0 = -0.01; s.x1 = 0.01; s.bin_width = 1e-3; s.deposit = FluxDeposit::Particle;
+  return s;
+}
+
+// A sensor that has seen one crossing of 1 kJ/m.
+std::shared_ptr<DebrisFluxSensor> crossed_sensor() {
+  auto sensor = std::make_shared<DebrisFluxSensor>(line());
+  ParticleSet ps;
+  ps.resize(1);
+  ps.mass[0] = 2.0 * 1000.0 / (1000.0 * 1000.0);  // ½ m (1 km/s)² = 1 kJ/m
+  ps.y[0] = -1e-4; ps.vy[0] = -1000.0;
+  sensor->record(ps, {0.0}, {1e-4}, {1}, 0.0, 1e-7);
+  return sensor;
+}
+
+RunEndSettings settings() {
+  RunEndSettings s;
+  s.settle_fraction = 0.25;
+  s.quiet_time = 10e-6;
+  s.flux_fraction = 0.01;
+  return s;
+}
+
+using Sample = RunEndMonitor::Sample;
+
+}  // namespace
+
+TEST(RunEnd, SettlesAQuietTimeAfterTheZoneEnergyFellBelowItsFraction) {
+  auto sensor = crossed_sensor();
+  ASSERT_DOUBLE_EQ(sensor->energy_crossed(), 1000.0);
+  auto outcome = std::make_shared<OutcomeMonitor>(WallGeometry{}, OutcomeSettings{}, 2e-6);
+  RunEndMonitor end(settings(), WallGeometry{}, line(), sensor, outcome);
+  // Energy rises to 100 J/m at 5 µs and falls; at 10 µs it is 20 (≤ 25):
+  // calm from there; settled once 10 µs of calm have passed, at 20 µs.
+  const double e[] = {0, 40, 80, 100, 60, 20, 20, 20, 20, 20, 20, 20, 20};
+  for (int k = 0; k < 13; ++k) {
+    end.observe(Sample{k * 2e-6, e[k], 0.0, 5});
+    if (k * 2e-6 < 20e-6 - 1e-12) EXPECT_EQ(end.stop_reason(), "") << "t = " << k * 2 << " µs";
+  }
+  EXPECT_EQ(end.stop_reason(), "settled");
+  EXPECT_DOUBLE_EQ(end.peak_zone_energy(), 100.0);
+  EXPECT_EQ(end.history().size(), 11u);  // nothing is recorded after the decision (t = 20 µs)
+}
+
+TEST(RunEnd, ANewFailureOrPendingDebrisRestartsTheCalm) {
+  auto sensor = crossed_sensor();
+  auto outcome = std::make_shared<OutcomeMonitor>(WallGeometry{}, OutcomeSettings{}, 2e-6);
+  RunEndMonitor end(settings(), WallGeometry{}, line(), sensor, outcome);
+  end.observe(Sample{0.0, 100.0, 0.0, 5});
+  end.observe(Sample{2e-6, 10.0, 0.0, 5});    // calm from 2 µs
+  end.observe(Sample{8e-6, 10.0, 0.0, 6});    // a particle failed: not calm
+  end.observe(Sample{10e-6, 10.0, 0.0, 6});   // calm again from 10 µs
+  end.observe(Sample{14e-6, 10.0, 20.0, 6});  // 20 J/m still coming (> 1 % of 1 kJ/m)
+  end.observe(Sample{16e-6, 10.0, 5.0, 6});   // below: calm from 16 µs
+  end.observe(Sample{25e-6, 10.0, 5.0, 6});
+  EXPECT_EQ(end.stop_reason(), "");
+  end.observe(Sample{26e-6, 10.0, 5.0, 6});
+  EXPECT_EQ(end.stop_reason(), "settled");
+}
+
+TEST(RunEnd, DeeperDamageRestartsTheCalmAndSlowGrowthWithinItsShareDoesNot) {
+  auto sensor = crossed_sensor();
+  auto outcome = std::make_shared<OutcomeMonitor>(WallGeometry{}, OutcomeSettings{}, 2e-6);
+  RunEndMonitor end(settings(), WallGeometry{}, line(), sensor, outcome);
+  end.observe(Sample{0.0, 100.0, 0.0, 100, 0.25});
+  end.observe(Sample{2e-6, 10.0, 0.0, 100, 0.25});   // calm from 2 µs: 100 loose, depth 1/4
+  end.observe(Sample{6e-6, 10.0, 0.0, 105, 0.25});   // +5 %: within failure_growth
+  end.observe(Sample{8e-6, 10.0, 0.0, 105, 0.30});   // deeper: restart
+  end.observe(Sample{10e-6, 10.0, 0.0, 105, 0.30});  // calm from 10 µs
+  end.observe(Sample{19e-6, 10.0, 0.0, 110, 0.30});  // 110 ≤ 105 · 1.05 = 110.25
+  EXPECT_EQ(end.stop_reason(), "");
+  end.observe(Sample{20e-6, 10.0, 0.0, 110, 0.30});
+  EXPECT_EQ(end.stop_reason(), "settled");
+}
+
+TEST(RunEnd, WithoutAWallTheRunEndsOnceTheDebrisHasPassed) {
+  auto sensor = crossed_sensor();
+  RunEndMonitor end(settings(), WallGeometry{}, line(), sensor, nullptr);
+  end.observe(Sample{1e-6, 0.0, 500.0, 0});
+  EXPECT_EQ(end.stop_reason(), "");
+  end.observe(Sample{2e-6, 0.0, 10.0, 0});  // exactly 1 % of what crossed
+  EXPECT_EQ(end.stop_reason(), "flux_passed");
+}
+
+TEST(RunEnd, NothingEndsBeforeTheFirstDebrisCrossing) {
+  auto sensor = std::make_shared<DebrisFluxSensor>(line());
+  RunEndMonitor end(settings(), WallGeometry{}, line(), sensor, nullptr);
+  end.observe(Sample{1e-6, 0.0, 0.0, 0});  // nothing pending, nothing crossed yet
+  EXPECT_EQ(end.stop_reason(), "");
+}
+
+TEST(RunEnd, RejectsFractionsOutsideZeroOne) {
+  RunEndSettings s = settings();
+  s.settle_fraction = 1.0;
+  EXPECT_THROW(RunEndMonitor(s, WallGeometry{}, line(), crossed_sensor(), nullptr), std::invalid_argument);
+}
