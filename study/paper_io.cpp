@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <iomanip>
 #include <memory>
 #include <sstream>
 
@@ -108,6 +109,25 @@ solver::PaperResolution read_resolution(const YamlDocument& doc, const YAML::Nod
 }
 
 // Maps a plain message of the solver's paper setup to the mapping.
+constexpr double kMaxVelocity = 20e3;  // m/s
+constexpr double kMaxParticles = 20e6;
+
+std::string number_text(double v) {
+  std::ostringstream o;
+  o << std::setprecision(3) << v;
+  return o.str();
+}
+
+// Σ area / spacing² over the bodies: the lattice's particle count.
+double estimated_particles(const solver::ScenarioSpec& s) {
+  double n = 0;
+  for (const auto& b : s.bodies) {
+    const double dx = b.spacing > 0 ? b.spacing : s.spacing;
+    if (dx > 0) n += (b.x1 - b.x0) * (b.y1 - b.y0) / (dx * dx);
+  }
+  return n;
+}
+
 [[noreturn]] void fail_setup(const YamlDocument& doc, const YAML::Node& at, const std::invalid_argument& e) {
   doc.fail(at, e.what());
 }
@@ -213,6 +233,10 @@ PaperInput read_paper_input(const YamlDocument& doc, const YAML::Node& main) {
   std::vector<int> used(library.materials.size(), -1);
 
   p.velocity = r.positive("velocity", k::speed);
+  if (p.velocity > kMaxVelocity)
+    r.fail(r.get("velocity"), "an impact velocity of " + number_text(p.velocity / 1e3) +
+                                  " km/s is outside the model: the Mie-Grüneisen fits and the "
+                                  "material data hold up to 20 km/s (docs/input.md \"Ranges\")");
   {
     MapReader pr(doc, r.require("projectile"), "`projectile`");
     p.projectile_mass = pr.positive("mass", k::mass_per_length);
@@ -228,6 +252,14 @@ PaperInput read_paper_input(const YamlDocument& doc, const YAML::Node& main) {
     sh.finish();
   }
   p.standoff = r.positive("standoff", k::length, p.standoff);
+  {
+    // The projectile must fit between the shield and the wall.
+    const double side = std::sqrt(p.projectile_mass / p.materials[p.aluminium].eos.rho0);
+    if (p.standoff < side)
+      r.fail(r.has("standoff") ? r.get("standoff") : main, "a standoff of " + number_text(p.standoff * 1e3) +
+                                     " mm is shorter than the projectile (" + number_text(side * 1e3) +
+                                     " mm): the debris cloud could not form (docs/input.md \"Ranges\")");
+  }
   {
     const YAML::Node wall_node = r.require("wall");
     MapReader w(doc, wall_node, "`wall`");
@@ -379,6 +411,14 @@ LoadedScenario read_paper_scenario(const YamlDocument& doc, const YAML::Node& ma
   out.kind = "paper";
   out.position = doc.position(main);
   out.spec = setup.scenario;
+  // A preset or geometry that would need more particles than a machine holds
+  // is refused before any is made.
+  const double count = estimated_particles(setup.scenario);
+  if (count > kMaxParticles)
+    doc.fail(main["resolution"].IsDefined() ? main["resolution"] : main,
+             "this configuration would need about " + number_text(count / 1e6) + " million particles, more than the " +
+                 number_text(kMaxParticles / 1e6) + " million the solver accepts (about 0.9 kB each in memory); "
+                 "coarsen the resolution or narrow the wall (docs/input.md \"Ranges\")");
   MapReader names(doc, main, "`paper`");
   if (names.has("name")) out.spec.name = names.string("name");
   out.output_every = in.output_every > 0 ? in.output_every : setup.reference_time / 10;

@@ -87,6 +87,21 @@ WindowMax window_maximum(const std::vector<double>& profile, int window) {
   return best;
 }
 
+std::vector<double> moving_average(const std::vector<double>& profile, int window) {
+  const int n = static_cast<int>(profile.size());
+  std::vector<double> out(profile.size(), 0.0);
+  if (n == 0) return out;
+  window = std::clamp(window, 1, n);
+  const int below = (window - 1) / 2, above = window - 1 - below;
+  for (int k = 0; k < n; ++k) {
+    const int a = std::max(0, k - below), b = std::min(n - 1, k + above);
+    double sum = 0;
+    for (int j = a; j <= b; ++j) sum += profile[j];
+    out[k] = sum / (b - a + 1);
+  }
+  return out;
+}
+
 DebrisFluxSensor::DebrisFluxSensor(const FluxSensorSettings& settings) : settings_(settings) {
   const double span = settings.x1 - settings.x0;
   if (!(span > 0)) throw std::invalid_argument("flux sensor: the line has no length");

@@ -59,6 +59,10 @@ struct WindowMax {
   int first = 0;
 };
 WindowMax window_maximum(const std::vector<double>& profile, int window);
+// The profile averaged over `window` bins about each bin (bins k − ⌊(w−1)/2⌋
+// to k + ⌈(w−1)/2⌉; truncated at the ends): the curve whose maximum
+// window_maximum finds.
+std::vector<double> moving_average(const std::vector<double>& profile, int window);
 
 // One downward crossing, as recorded.
 struct FluxCrossing {

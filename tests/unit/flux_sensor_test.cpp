@@ -4,6 +4,7 @@
 // particles add nothing; the flux history holds the same energy.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 
@@ -265,6 +266,13 @@ TEST(FluxSensor, WindowMaximumOfAKnownProfile) {
   EXPECT_EQ(window_maximum(p, 2).first, 3);
   EXPECT_DOUBLE_EQ(window_maximum(p, 6).value, 14.0 / 6.0);
   EXPECT_DOUBLE_EQ(window_maximum(p, 60).value, 14.0 / 6.0);  // clamped to the whole line
+  // The centred average over 3 bins: its maximum is the window maximum.
+  const std::vector<double> a = moving_average(p, 3);
+  EXPECT_DOUBLE_EQ(a[0], 3.0);         // (1 + 5) / 2 at the truncated end
+  EXPECT_DOUBLE_EQ(a[1], 2.0);         // (1 + 5 + 0) / 3
+  EXPECT_DOUBLE_EQ(a[3], 8.0 / 3.0);   // (0 + 4 + 4) / 3
+  EXPECT_DOUBLE_EQ(a[5], 2.0);         // (4 + 0) / 2
+  EXPECT_DOUBLE_EQ(*std::max_element(a.begin() + 1, a.end() - 1), window_maximum(p, 3).value);
 }
 
 // The sensor as a step observer of a real simulation: isolated particles in

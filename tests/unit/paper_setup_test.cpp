@@ -601,3 +601,43 @@ TEST(PaperCli, BadAdaptivityExitsTwoAndWritesNothing) {
       << err;
   EXPECT_FALSE(fs::exists(out));
 }
+
+TEST(PaperInput, EndAndSensorKeysReachTheSettings) {
+  const auto d = paper_input();
+  EXPECT_EQ(d.params.sensor_deposit, FluxDeposit::Kernel);  // the SPH estimate of the fluence
+  EXPECT_DOUBLE_EQ(d.params.sensor_averaging, 8e-3);
+  EXPECT_DOUBLE_EQ(d.params.run_end.settle_fraction, 0.5);
+  EXPECT_DOUBLE_EQ(d.params.run_end.quiet_time, 10e-6);
+  EXPECT_TRUE(d.params.run_end.stop_on_perforation);
+  const auto in = paper_input({"sensor.deposit=particle", "sensor.averaging_width=16mm", "time.limit=300us",
+                               "time.quiet_time=5us", "time.stop_on_perforation=false", "time.zone_half_width=30mm"});
+  const auto& p = in.params;
+  EXPECT_EQ(p.sensor_deposit, FluxDeposit::Particle);
+  EXPECT_DOUBLE_EQ(p.sensor_averaging, 16e-3);
+  EXPECT_DOUBLE_EQ(p.end_limit, 300e-6);
+  EXPECT_DOUBLE_EQ(p.run_end.quiet_time, 5e-6);
+  EXPECT_FALSE(p.run_end.stop_on_perforation);
+  EXPECT_DOUBLE_EQ(p.run_end.zone_half_width, 30e-3);
+  const PaperSetup s = build_paper_setup(p);
+  EXPECT_DOUBLE_EQ(s.end_time, 300e-6);  // the hard limit given
+  EXPECT_DOUBLE_EQ(s.sensor.averaging_width, 16e-3);
+}
+
+TEST(PaperInput, ValuesOutsideTheModelAreRefusedAtTheirPosition) {
+  auto refused = [](const std::vector<std::string>& set, const std::string& key, const std::string& words) {
+    try {
+      whipple::study::load_scenario(kWallYaml, set);
+      ADD_FAILURE() << set[0] << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.line(), template_line_of(key)) << e.formatted();
+      EXPECT_NE(e.message().find(words), std::string::npos) << e.formatted();
+    }
+  };
+  refused({"velocity=1e9km/s"}, "velocity:", "hold up to 20 km/s");
+  // 0.11 g/cm of aluminium is a square of 1.99 mm.
+  refused({"standoff=1.5mm"}, "standoff:", "shorter than the projectile (1.99 mm)");
+  // 0.01 mm everywhere: 400 mm × 16 mm of wall alone is 64 million particles.
+  refused({"resolution={base: fine, debris_spacing: 0.01 mm, wall_spacing: 0.01 mm, max_wall_spacing: 0.01 mm}"},
+          "resolution:", "million particles");
+  EXPECT_NO_THROW(whipple::study::load_scenario(kWallYaml, {"velocity=15km/s", "standoff=2mm"}));
+}
