@@ -137,27 +137,50 @@ void NeighborGrid::build_levels(const double* x, const double* y, const double* 
     L.inv_h = 1.0 / side;
     L.cell_offset = cells;
     const double c = static_cast<double>(L.ncx) * L.ncy;
-    if (!(cells + c < 2.0e8))
+    // A level with far more cells than particles keeps one bucket per row.
+    L.sparse = c > 4.0 * static_cast<double>(b.count) + 4096.0;
+    const double buckets = L.sparse ? static_cast<double>(L.ncy) : c;
+    if (!(cells + buckets < 2.0e8))
       throw std::runtime_error("neighbour grid would need more than 2e8 cells: particles have spread far "
                                "beyond the bodies (set a domain box)");
-    cells += static_cast<std::size_t>(c);
+    cells += static_cast<std::size_t>(buckets);
     level_index[l] = static_cast<int>(levels_.size());
     levels_.push_back(L);
   }
 
   cell_of_.resize(n);
+  col_sorted_.resize(n);
+  cell_x_.resize(n);  // column of each particle, for the sparse levels' sort
 #pragma omp parallel for
   for (std::size_t i = 0; i < n; ++i) {
     const Level& L = levels_[level_index[level_of_[i]]];
     const int cx = std::clamp(static_cast<int>(std::floor((x[i] - L.x0) * L.inv_w)), 0, L.ncx - 1);
     const int cy = std::clamp(static_cast<int>(std::floor((y[i] - L.y0) * L.inv_h)), 0, L.ncy - 1);
-    cell_of_[i] = static_cast<std::uint32_t>(L.cell_offset + static_cast<std::size_t>(cy) * L.ncx + cx);
+    cell_x_[i] = cx;
+    const std::size_t bucket = L.sparse ? static_cast<std::size_t>(cy) : static_cast<std::size_t>(cy) * L.ncx + cx;
+    cell_of_[i] = static_cast<std::uint32_t>(L.cell_offset + bucket);
   }
   cell_start_.assign(cells + 1, 0);
   for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of_[i] + 1];
   for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
   cursor_.assign(cell_start_.begin(), cell_start_.end() - 1);
   for (std::size_t i = 0; i < n; ++i) order_[cursor_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+  // Sparse rows: by column, then by index (the order a dense level's counting
+  // sort gives), so the traversal order does not depend on the layout.
+  for (const Level& L : levels_) {
+    if (!L.sparse) continue;
+    for (int r = 0; r < L.ncy; ++r) {
+      const std::size_t b = L.cell_offset + static_cast<std::size_t>(r);
+      auto* first = order_.data() + cell_start_[b];
+      auto* last = order_.data() + cell_start_[b + 1];
+      if (last - first > 1)
+        std::sort(first, last, [&](std::uint32_t p, std::uint32_t q) {
+          return cell_x_[p] != cell_x_[q] ? cell_x_[p] < cell_x_[q] : p < q;
+        });
+    }
+  }
+  for (std::size_t k = 0; k < n; ++k) col_sorted_[k] = cell_x_[order_[k]];
+  cell_x_.clear();
 }
 
 }  // namespace whipple::solver

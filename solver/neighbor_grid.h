@@ -3,10 +3,13 @@
 // side ≥ the largest kernel support (2 h_max), so every neighbour of a
 // particle lies in the 3×3 block of cells around it. build_levels(): one grid
 // per level of smoothing length (the solver's pair loop), so small particles
-// search small cells. Building is O(N + cells); the sorted order doubles as a
-// locality-preserving traversal order.
+// search small cells. Building is O(N + cells) for a dense level and
+// O(N + rows) for a sparse one (its rows are buckets sorted by column); the
+// sorted order, the same either way, doubles as a locality-preserving
+// traversal order.
 #include <cstddef>
 #include <cmath>
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -65,6 +68,25 @@ class NeighborGrid {
           a1 = L.ncx - 1;
         }
       }
+      if (L.sparse) {
+        // One bucket per row, its particles sorted by column: the span's
+        // range by binary search on the columns.
+        for (int r = r0; r <= r1; ++r) {
+          const std::size_t b = L.cell_offset + static_cast<std::size_t>(r);
+          const std::int32_t* first = col_sorted_.data() + cell_start_[b];
+          const std::int32_t* last = col_sorted_.data() + cell_start_[b + 1];
+          if (first == last) continue;
+          auto span = [&](int lo, int hi) {
+            const std::int32_t* a = std::lower_bound(first, last, lo);
+            const std::int32_t* e = std::upper_bound(a, last, hi);
+            if (a < e)
+              f(static_cast<std::uint32_t>(a - col_sorted_.data()), static_cast<std::uint32_t>(e - col_sorted_.data()));
+          };
+          span(a0, a1);
+          if (b0 <= b1) span(b0, b1);
+        }
+        continue;
+      }
       for (int r = r0; r <= r1; ++r) {
         const std::uint32_t* row = cell_start_.data() + L.cell_offset + static_cast<std::size_t>(r) * L.ncx;
         if (row[a0] < row[a1 + 1]) f(row[a0], row[a1 + 1]);
@@ -119,8 +141,14 @@ class NeighborGrid {
     double x0 = 0, y0 = 0;      // lower-left corner of its cells
     double inv_w = 0, inv_h = 0;  // 1 / cell width, 1 / cell height
     int ncx = 0, ncy = 0;
-    std::size_t cell_offset = 0;  // its first cell in cell_start_
+    // Dense: ncx × ncy buckets, one per cell, from cell_offset in cell_start_.
+    // Sparse (far more cells than particles, as in a spread debris cloud):
+    // ncy buckets, one per row, whose particles are sorted by column
+    // (col_sorted_), so building costs O(N + rows), not O(cells).
+    bool sparse = false;
+    std::size_t cell_offset = 0;  // its first bucket in cell_start_
   };
+  std::vector<std::int32_t> col_sorted_;  // column of the particle at each sorted position
   std::vector<Level> levels_;
   double support_ = 2.0;
   std::vector<std::uint8_t> level_of_;
