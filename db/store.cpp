@@ -104,6 +104,9 @@ const char* kSeriesColumns =
     "tolerance, sweep_values, resolution, sp_is_failure, inputs_json, state, bracket_safe, "
     "bracket_fail, threshold, threshold_uncertainty, e_max_b, e_max_b_uncertainty, "
     "e_max_overlap, message";
+// Columns of schema version 3, and what stands for them in an older file.
+const char* kSeriesColumnsV3 = ", i_max_b, i_max_b_uncertainty, i_max_overlap";
+const char* kSeriesColumnsBeforeV3 = ", NULL, NULL, 0";
 
 SeriesRecord read_series(const Stmt& q) {
   SeriesRecord s;
@@ -137,6 +140,9 @@ SeriesRecord read_series(const Stmt& q) {
   s.e_max_b_uncertainty = q.opt_real(c++);
   s.e_max_overlap = q.i32(c++) != 0;
   s.message = q.text(c++);
+  s.i_max_b = q.opt_real(c++);
+  s.i_max_b_uncertainty = q.opt_real(c++);
+  s.i_max_overlap = q.i32(c++) != 0;
   return s;
 }
 
@@ -144,6 +150,8 @@ const char* kRunColumns =
     "id, series_id, seq, value, state, attempts, outcome, e_max, e_max_x, message, run_dir, "
     "result_path, code_version, spec_hash, host, executor_handle, started_at, ended_at, "
     "wall_seconds, solver_settings, exit_code";
+const char* kRunColumnsV3 = ", i_max, i_max_x, end_reason, check_resolution";
+const char* kRunColumnsBeforeV3 = ", NULL, NULL, '', ''";
 
 RunRecord read_run(const Stmt& q) {
   RunRecord r;
@@ -169,6 +177,10 @@ RunRecord read_run(const Stmt& q) {
   r.wall_seconds = q.opt_real(c++);
   r.solver_settings = q.text(c++);
   r.exit_code = q.opt_int(c++);
+  r.i_max = q.opt_real(c++);
+  r.i_max_x = q.opt_real(c++);
+  r.end_reason = q.text(c++);
+  r.check_resolution = q.text(c++);
   return r;
 }
 
@@ -266,10 +278,12 @@ Store Store::open(const std::string& path, OpenMode mode) {
                   ", newer than this whipple knows (" + std::to_string(latest_schema_version()) +
                   ")");
   }
+  s.schema_ = s.schema_version();
   return s;
 }
 
-Store::Store(Store&& o) noexcept : db_(o.db_), path_(std::move(o.path_)), read_only_(o.read_only_) {
+Store::Store(Store&& o) noexcept
+    : db_(o.db_), path_(std::move(o.path_)), read_only_(o.read_only_), schema_(o.schema_) {
   o.db_ = nullptr;
 }
 Store& Store::operator=(Store&& o) noexcept {
@@ -279,6 +293,7 @@ Store& Store::operator=(Store&& o) noexcept {
     o.db_ = nullptr;
     path_ = std::move(o.path_);
     read_only_ = o.read_only_;
+    schema_ = o.schema_;
   }
   return *this;
 }
@@ -293,6 +308,17 @@ void Store::exec(const char* sql) {
     sqlite3_free(err);
     throw Error(std::string("SQL failed: ") + msg);
   }
+}
+
+std::string Store::series_columns() const {
+  return std::string(kSeriesColumns) + (schema_ >= 3 ? kSeriesColumnsV3 : kSeriesColumnsBeforeV3);
+}
+std::string Store::run_columns() const {
+  return std::string(kRunColumns) + (schema_ >= 3 ? kRunColumnsV3 : kRunColumnsBeforeV3);
+}
+std::string Store::run_kind_filter(RunKind kind) const {
+  if (schema_ < 3) return kind == RunKind::Search ? "1" : "0";  // no check runs before version 3
+  return kind == RunKind::Search ? "check_resolution = ''" : "check_resolution != ''";
 }
 
 int Store::schema_version() {
@@ -405,8 +431,7 @@ std::int64_t Store::ensure_series(const SeriesRecord& s) {
 }
 
 std::vector<SeriesRecord> Store::series_of_study(std::int64_t study_id) {
-  Stmt q(db_, std::string("SELECT ") + kSeriesColumns +
-                  " FROM series WHERE study_id = ?1 ORDER BY ordinal, id");
+  Stmt q(db_, "SELECT " + series_columns() + " FROM series WHERE study_id = ?1 ORDER BY ordinal, id");
   q.bind(1, study_id);
   std::vector<SeriesRecord> out;
   while (q.step()) out.push_back(read_series(q));
@@ -418,10 +443,12 @@ void Store::write_series_result(const SeriesRecord& s) {
   Stmt q(db_,
          "UPDATE series SET state = ?2, bracket_safe = ?3, bracket_fail = ?4, threshold = ?5, "
          "threshold_uncertainty = ?6, e_max_b = ?7, e_max_b_uncertainty = ?8, "
-         "e_max_overlap = ?9, message = ?10 WHERE id = ?1");
+         "e_max_overlap = ?9, message = ?10, i_max_b = ?11, i_max_b_uncertainty = ?12, "
+         "i_max_overlap = ?13 WHERE id = ?1");
   q.bind(1, s.id).bind(2, s.state).bind(3, s.bracket_safe).bind(4, s.bracket_fail)
       .bind(5, s.threshold).bind(6, s.threshold_uncertainty).bind(7, s.e_max_b)
-      .bind(8, s.e_max_b_uncertainty).bind(9, s.e_max_overlap).bind(10, s.message);
+      .bind(8, s.e_max_b_uncertainty).bind(9, s.e_max_overlap).bind(10, s.message)
+      .bind(11, s.i_max_b).bind(12, s.i_max_b_uncertainty).bind(13, s.i_max_overlap);
   q.run();
   t.commit();
 }
@@ -431,54 +458,55 @@ void Store::write_series_result(const SeriesRecord& s) {
 RunRecord Store::start_run(std::int64_t series_id, double value, const std::string& run_dir,
                            const std::string& host, const std::string& handle,
                            const std::string& started_at, const std::string& spec_hash,
-                           const std::string& solver_settings) {
+                           const std::string& solver_settings, const std::string& check_resolution) {
   Transaction t(*this);
   {
     Stmt q(db_,
-           "INSERT INTO runs (series_id, seq, value, run_dir) SELECT ?1, coalesce(max(seq), 0) + 1, "
-           "?2, ?3 FROM runs WHERE series_id = ?1 ON CONFLICT (series_id, value) DO NOTHING");
-    q.bind(1, series_id).bind(2, value).bind(3, run_dir);
+           "INSERT INTO runs (series_id, seq, value, run_dir, check_resolution) SELECT ?1, "
+           "coalesce(max(seq), 0) + 1, ?2, ?3, ?4 FROM runs WHERE series_id = ?1 "
+           "ON CONFLICT (series_id, check_resolution, value) DO NOTHING");
+    q.bind(1, series_id).bind(2, value).bind(3, run_dir).bind(4, check_resolution);
     q.run();
   }
   {
     Stmt q(db_,
            "UPDATE runs SET state = 'running', host = ?3, executor_handle = ?4, started_at = ?5, "
-           "spec_hash = ?6, solver_settings = ?7, ended_at = '' "
-           "WHERE series_id = ?1 AND value = ?2 AND state IN ('pending', 'cancelled')");
+           "spec_hash = ?6, solver_settings = ?7, ended_at = '' WHERE series_id = ?1 AND value = ?2 "
+           "AND check_resolution = ?8 AND state IN ('pending', 'cancelled')");
     q.bind(1, series_id).bind(2, value).bind(3, host).bind(4, handle).bind(5, started_at)
-        .bind(6, spec_hash).bind(7, solver_settings);
+        .bind(6, spec_hash).bind(7, solver_settings).bind(8, check_resolution);
     q.run();
   }
-  Stmt q(db_, std::string("SELECT ") + kRunColumns + " FROM runs WHERE series_id = ?1 AND value = ?2");
-  q.bind(1, series_id).bind(2, value);
+  Stmt q(db_, "SELECT " + run_columns() +
+                  " FROM runs WHERE series_id = ?1 AND value = ?2 AND check_resolution = ?3");
+  q.bind(1, series_id).bind(2, value).bind(3, check_resolution);
   if (!q.step()) throw Error("run vanished after insert");
   RunRecord r = read_run(q);
   t.commit();
   return r;
 }
 
-std::vector<RunRecord> Store::runs_of_series(std::int64_t series_id) {
-  Stmt q(db_, std::string("SELECT ") + kRunColumns + " FROM runs WHERE series_id = ?1 ORDER BY seq");
+std::vector<RunRecord> Store::runs_of_series(std::int64_t series_id, RunKind kind) {
+  Stmt q(db_, "SELECT " + run_columns() + " FROM runs WHERE series_id = ?1 AND " + run_kind_filter(kind) +
+                  " ORDER BY seq");
   q.bind(1, series_id);
   std::vector<RunRecord> out;
   while (q.step()) out.push_back(read_run(q));
   return out;
 }
 
-std::vector<RunRecord> Store::runs_of_study(std::int64_t study_id) {
-  Stmt q(db_, std::string("SELECT ") + kRunColumns +
-                  " FROM runs WHERE series_id IN (SELECT id FROM series WHERE study_id = ?1) "
-                  "ORDER BY series_id, seq");
+std::vector<RunRecord> Store::runs_of_study(std::int64_t study_id, RunKind kind) {
+  Stmt q(db_, "SELECT " + run_columns() + " FROM runs WHERE " + run_kind_filter(kind) +
+                  " AND series_id IN (SELECT id FROM series WHERE study_id = ?1) ORDER BY series_id, seq");
   q.bind(1, study_id);
   std::vector<RunRecord> out;
   while (q.step()) out.push_back(read_run(q));
   return out;
 }
 
-std::vector<RunRecord> Store::running_runs(std::int64_t study_id) {
-  Stmt q(db_, std::string("SELECT ") + kRunColumns +
-                  " FROM runs WHERE state = 'running' AND series_id IN "
-                  "(SELECT id FROM series WHERE study_id = ?1) ORDER BY series_id, seq");
+std::vector<RunRecord> Store::running_runs(std::int64_t study_id, RunKind kind) {
+  Stmt q(db_, "SELECT " + run_columns() + " FROM runs WHERE state = 'running' AND " + run_kind_filter(kind) +
+                  " AND series_id IN (SELECT id FROM series WHERE study_id = ?1) ORDER BY series_id, seq");
   q.bind(1, study_id);
   std::vector<RunRecord> out;
   while (q.step()) out.push_back(read_run(q));
@@ -498,11 +526,12 @@ void Store::finish_run(std::int64_t run_id, const RunEnd& e, int max_attempts) {
     Stmt q(db_,
            "UPDATE runs SET state = 'completed', outcome = ?2, e_max = ?3, e_max_x = ?4, "
            "message = ?5, result_path = ?6, code_version = ?7, ended_at = ?8, wall_seconds = ?9, "
-           "exit_code = ?10, executor_handle = CASE WHEN ?11 = '' THEN executor_handle ELSE ?11 END "
-           "WHERE id = ?1");
+           "exit_code = ?10, executor_handle = CASE WHEN ?11 = '' THEN executor_handle ELSE ?11 END, "
+           "i_max = ?12, i_max_x = ?13, end_reason = ?14 WHERE id = ?1");
     q.bind(1, run_id).bind(2, e.outcome).bind(3, e.e_max).bind(4, e.e_max_x).bind(5, e.message)
         .bind(6, e.result_path).bind(7, e.code_version).bind(8, e.ended_at).bind(9, e.wall_seconds)
-        .bind(10, e.exit_code).bind(11, e.executor_handle);
+        .bind(10, e.exit_code).bind(11, e.executor_handle).bind(12, e.i_max).bind(13, e.i_max_x)
+        .bind(14, e.end_reason);
     q.run();
   } else {
     // attempts counts failures; below the limit the run goes back to the queue.
@@ -510,11 +539,11 @@ void Store::finish_run(std::int64_t run_id, const RunEnd& e, int max_attempts) {
            "UPDATE runs SET attempts = attempts + 1, "
            "state = CASE WHEN attempts + 1 < ?2 THEN 'pending' ELSE 'failed' END, "
            "message = ?3, result_path = ?4, code_version = ?5, ended_at = ?6, wall_seconds = ?7, "
-           "exit_code = ?8, executor_handle = CASE WHEN ?9 = '' THEN executor_handle ELSE ?9 END "
-           "WHERE id = ?1");
+           "exit_code = ?8, executor_handle = CASE WHEN ?9 = '' THEN executor_handle ELSE ?9 END, "
+           "end_reason = ?10 WHERE id = ?1");
     q.bind(1, run_id).bind(2, max_attempts).bind(3, e.message).bind(4, e.result_path)
         .bind(5, e.code_version).bind(6, e.ended_at).bind(7, e.wall_seconds).bind(8, e.exit_code)
-        .bind(9, e.executor_handle);
+        .bind(9, e.executor_handle).bind(10, e.end_reason);
     q.run();
   }
   t.commit();
@@ -587,20 +616,26 @@ Table Store::query(const std::string& sql, const std::vector<Cell>& params) {
 }
 
 std::vector<std::tuple<std::string, double, int>> Store::wall_seconds_by_resolution() {
-  Stmt q(db_,
-         "SELECT se.resolution, avg(r.wall_seconds), count(*) FROM runs r JOIN series se ON "
-         "se.id = r.series_id WHERE r.state = 'completed' AND r.wall_seconds IS NOT NULL "
-         "GROUP BY se.resolution");
+  const std::string preset =
+      schema_ >= 3 ? "CASE r.check_resolution WHEN '' THEN se.resolution ELSE r.check_resolution END"
+                   : "se.resolution";
+  Stmt q(db_, "SELECT " + preset + " AS preset, avg(r.wall_seconds), count(*) FROM runs r JOIN series se ON "
+                  "se.id = r.series_id WHERE r.state = 'completed' AND r.wall_seconds IS NOT NULL "
+                  "GROUP BY preset ORDER BY preset");
   std::vector<std::tuple<std::string, double, int>> out;
   while (q.step()) out.emplace_back(q.text(0), q.real(1), q.i32(2));
   return out;
 }
 
 Table Store::select_view(const std::string& view, const std::vector<Condition>& where) {
-  static const char* kViews[] = {"series_view", "runs_view", "limits_view"};
+  static const char* kViews[] = {"series_view", "runs_view", "limits_view", "checks_view"};
   bool known = false;
   for (const char* v : kViews) known = known || view == v;
   if (!known) throw Error("unknown view " + view);
+  if (view == "checks_view" && schema_ < 3)
+    throw Error(path_ + " is at schema version " + std::to_string(schema_) +
+                ", before resolution checks: it has no checks_view (a `whipple run` or "
+                "`whipple converge` on it migrates it)");
   const Table head = query("SELECT * FROM " + view + " LIMIT 0");
   std::string sql = "SELECT * FROM " + view;
   std::vector<Cell> params;

@@ -74,6 +74,8 @@ struct SeriesRecord {
   std::optional<double> threshold, threshold_uncertainty;
   std::optional<double> e_max_b, e_max_b_uncertainty;  // J/m²
   bool e_max_overlap = false;
+  std::optional<double> i_max_b, i_max_b_uncertainty;  // N s/m²
+  bool i_max_overlap = false;
   std::string message;
 };
 
@@ -85,7 +87,10 @@ struct RunRecord {
   std::string state = "pending";  // pending|running|completed|failed
   int attempts = 0;           // attempts that ended in failure
   std::string outcome;        // P | SP | NP | "" (no wall)
-  std::optional<double> e_max, e_max_x;
+  std::optional<double> e_max, e_max_x;   // J/m², m
+  std::optional<double> i_max, i_max_x;   // N s/m², m; absent in older results
+  std::string end_reason;     // settled | perforated | hard_limit | end_time | ... or ""
+  std::string check_resolution;  // "": a run of the series' search; else a check run at this preset
   std::string message;
   std::string run_dir, result_path;
   std::string code_version, spec_hash, host, executor_handle;
@@ -100,6 +105,8 @@ struct RunEnd {
   bool completed = false;     // false: failed (diverged, crashed, time limit)
   std::string outcome;
   std::optional<double> e_max, e_max_x, wall_seconds;
+  std::optional<double> i_max, i_max_x;
+  std::string end_reason;
   std::string message;
   std::string result_path;
   std::string code_version;
@@ -116,6 +123,9 @@ struct Table {
 };
 
 enum class OpenMode { ReadWrite, ReadOnly };
+
+// A series' own runs (its search or sweep) or its resolution check runs.
+enum class RunKind { Search, Check };
 
 class Store {
  public:
@@ -146,13 +156,15 @@ class Store {
   // absent), in one transaction; returns it. A completed or failed run is
   // returned unchanged. The orchestrator submits first and records after:
   // a crash in between leaves the run pending, and its process dies with
-  // the orchestrator, so it is simply run again.
+  // the orchestrator, so it is simply run again. A non-empty
+  // check_resolution makes it a check run at that preset: its own row beside
+  // the series' run at the same value.
   RunRecord start_run(std::int64_t series_id, double value, const std::string& run_dir,
                       const std::string& host, const std::string& handle,
                       const std::string& started_at, const std::string& spec_hash,
-                      const std::string& solver_settings);
-  std::vector<RunRecord> runs_of_series(std::int64_t series_id);
-  std::vector<RunRecord> runs_of_study(std::int64_t study_id);
+                      const std::string& solver_settings, const std::string& check_resolution = "");
+  std::vector<RunRecord> runs_of_series(std::int64_t series_id, RunKind kind = RunKind::Search);
+  std::vector<RunRecord> runs_of_study(std::int64_t study_id, RunKind kind = RunKind::Search);
   // The executor's handle of a running run (a cluster job id), recorded
   // right after submission so that a resumed study can adopt the job.
   void set_handle(std::int64_t run_id, const std::string& handle);
@@ -162,15 +174,15 @@ class Store {
   // Back to pending: a run interrupted by the orchestrator (not its own fault).
   void requeue_run(std::int64_t run_id);
   // Every run of the study left "running" by a process that is gone.
-  std::vector<RunRecord> running_runs(std::int64_t study_id);
+  std::vector<RunRecord> running_runs(std::int64_t study_id, RunKind kind = RunKind::Search);
   void cancel_run(std::int64_t run_id);   // a pending run no longer needed
 
-  // Mean wall time and count of completed runs per resolution preset (for
-  // the cost estimate of `whipple plan`).
+  // Mean wall time and count of completed runs per resolution preset (a
+  // check run counts at its own preset), for the cost estimate of `whipple plan`.
   std::vector<std::tuple<std::string, double, int>> wall_seconds_by_resolution();
 
   // --- read-only SQL for status and query ---
-  // One of the views (series_view, runs_view, limits_view) filtered by
+  // One of the views (series_view, runs_view, limits_view, checks_view) filtered by
   // conditions `column op value`; columns are checked against the view and
   // values are bound, never pasted into the SQL.
   struct Condition {
@@ -186,9 +198,15 @@ class Store {
   Store() = default;
   void migrate();
   void exec(const char* sql);
+  // The column lists and run filters of this file's schema: a store opened
+  // read-only is not migrated, and its runs simply lack the newer columns.
+  std::string series_columns() const;
+  std::string run_columns() const;
+  std::string run_kind_filter(RunKind kind) const;
   sqlite3* db_ = nullptr;
   std::string path_;
   bool read_only_ = false;
+  int schema_ = 0;
   friend class Transaction;
 };
 

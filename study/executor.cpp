@@ -73,6 +73,7 @@ db::RunEnd read_run_result(const std::string& run_dir, int exit_code, bool timed
     if (r["whipple_version"]) e.code_version = r["whipple_version"].as<std::string>("");
     if (auto w = opt_number(r["wall_seconds"])) e.wall_seconds = w;
     if (r["message"]) e.message = r["message"].as<std::string>("");
+    if (r["end_reason"] && r["end_reason"].IsScalar()) e.end_reason = r["end_reason"].as<std::string>("");
   }
   if (timed_out) {
     e.completed = false;
@@ -115,6 +116,9 @@ db::RunEnd read_run_result(const std::string& run_dir, int exit_code, bool timed
   }
   e.e_max = opt_number(r["e_max_J_per_m2"]);
   e.e_max_x = opt_number(r["e_max_x_m"]);
+  // Absent in older results: left absent, never taken as 0.
+  e.i_max = opt_number(r["i_max_N_s_per_m2"]);
+  e.i_max_x = opt_number(r["i_max_x_m"]);
   return e;
 }
 
@@ -128,6 +132,11 @@ double FakeLaw::e_max_b(const std::string& wall_type, double hr) {
   return 0.71e6 * (it == f.end() ? 1.0 : it->second) * hr / 16e-3;
 }
 
+double FakeLaw::refinement(const std::string& resolution, double gain) {
+  const int level = resolution == "fine" ? 2 : resolution == "default" ? 1 : 0;
+  return std::pow(1 + gain, level);
+}
+
 namespace {
 
 class FakeExecutor final : public Executor {
@@ -135,6 +144,7 @@ class FakeExecutor final : public Executor {
   explicit FakeExecutor(int jobs) : jobs_(jobs) {
     if (const char* s = std::getenv("WHIPPLE_FAKE_SECONDS")) seconds_ = std::atof(s);
     if (const char* s = std::getenv("WHIPPLE_FAKE_FAIL_ATTEMPTS")) fail_attempts_ = std::atoi(s);
+    if (const char* s = std::getenv("WHIPPLE_FAKE_REFINE_GAIN")) refine_gain_ = std::atof(s);
   }
   ~FakeExecutor() override { cancel_all(); }
   std::string name() const override { return "fake"; }
@@ -198,15 +208,16 @@ class FakeExecutor final : public Executor {
       return kv.count(k) ? units::parse_quantity(kv[k], kind) : 0.0;
     };
     const std::string wall = kv["wall.type"];
-    const double e = FakeLaw::e_max(q("velocity", units::kinds::speed),
-                                    q("projectile.mass", units::kinds::mass_per_length),
-                                    q("shield.thickness", units::kinds::length));
+    const double v = q("velocity", units::kinds::speed), m = q("projectile.mass", units::kinds::mass_per_length),
+                 hd = q("shield.thickness", units::kinds::length);
+    const double gain = FakeLaw::refinement(kv["resolution"], refine_gain_);
+    const double e = FakeLaw::e_max(v, m, hd) * gain, impulse = FakeLaw::i_max(v, m, hd) * gain;
     const bool fail = r.attempt < fail_attempts_;
     std::error_code ec;
     fs::remove_all(r.run_dir, ec);
     fs::create_directories(r.run_dir, ec);
     {
-      char buf[512];
+      char buf[640];
       std::string outcome;
       if (wall != "none" && !wall.empty()) {
         outcome = e > FakeLaw::e_max_b(wall, q("wall.thickness", units::kinds::length)) ? "P" : "NP";
@@ -215,10 +226,11 @@ class FakeExecutor final : public Executor {
       std::snprintf(buf, sizeof buf,
                     "{\"whipple_version\": \"fake\", \"scenario\": \"fake\", \"status\": \"%s\", "
                     "\"message\": \"%s\", \"wall_seconds\": %.6f, \"e_max_J_per_m2\": %.17g, "
-                    "\"e_max_x_m\": 0%s}\n",
+                    "\"e_max_x_m\": 0, \"i_max_N_s_per_m2\": %.17g, \"i_max_x_m\": 0, "
+                    "\"end_reason\": \"end_time\"%s}\n",
                     fail ? "failed" : "completed", fail ? "synthetic failure" : "",
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), e,
-                    outcome.c_str());
+                    impulse, outcome.c_str());
       const std::string tmp = r.run_dir + "/result.json.tmp";
       std::ofstream(tmp) << buf;
       fs::rename(tmp, r.run_dir + "/result.json", ec);
@@ -233,6 +245,7 @@ class FakeExecutor final : public Executor {
   int jobs_;
   double seconds_ = 0;
   int fail_attempts_ = 0;
+  double refine_gain_ = 0;
   mutable std::mutex m_;
   std::condition_variable cv_, cv_stop_;
   bool stop_ = false;
@@ -243,5 +256,12 @@ class FakeExecutor final : public Executor {
 }  // namespace
 
 std::unique_ptr<Executor> make_fake_executor(int jobs) { return std::make_unique<FakeExecutor>(jobs); }
+
+std::unique_ptr<Executor> make_executor(const std::string& kind, int jobs, const std::string& whipple_binary,
+                                        const SlurmOptions& slurm) {
+  if (kind == "fake") return make_fake_executor(jobs);
+  if (kind == "slurm") return make_slurm_executor(slurm, whipple_binary);
+  return make_local_executor(jobs, whipple_binary);
+}
 
 }  // namespace whipple::study

@@ -68,15 +68,27 @@ std::unique_ptr<Executor> make_local_executor(int jobs, std::string whipple_bina
 // For tests and overhead measurements only: no simulation, the outcome of a
 // synthetic ballistic-limit law (docs/studies.md "Testing executor"), written
 // as a result.json like a real run. WHIPPLE_FAKE_SECONDS sets the duration of
-// a run, WHIPPLE_FAKE_FAIL_ATTEMPTS makes the first N attempts of every run fail.
+// a run, WHIPPLE_FAKE_FAIL_ATTEMPTS makes the first N attempts of every run
+// fail, WHIPPLE_FAKE_REFINE_GAIN (default 0) scales Ê_max and Î_max by
+// (1 + gain) per preset finer than coarse, so resolution checks can move.
 std::unique_ptr<Executor> make_fake_executor(int jobs);
 
 // The synthetic law of the fake executor: Ê_max = k V² m′ / H_d and failure
 // (P) when Ê_max exceeds the wall's Ê_max,b = 0.71 MJ/m² × f(type) × H_r/16 mm.
+// Î_max = c V m′ / H_d: monotone in every input like Ê_max (V once, as
+// momentum goes), with c putting Case A's limit at 0.5 kN s/m². At the limit
+// Î_max,b = (c/k) Ê_max,b / V, so Î_max,b of a wall depends on the impact
+// (Case B and C at 4 km/s: 0.4375 kN s/m²) where Ê_max,b does not. The outcome
+// follows Ê_max alone, so in a series of this law both metrics separate;
+// overlapping metrics are tested on hand-made runs.
 struct FakeLaw {
   static constexpr double k = 0.71e6 * 1.4e-3 / (3500.0 * 3500.0 * 0.011);  // V_b = 3.5 km/s, Case A
+  static constexpr double c = 500.0 * 1.4e-3 / (3500.0 * 0.011);            // Î_max,b = 0.5 kN s/m², Case A
   static double e_max(double v, double m, double hd) { return k * v * v * m / hd; }
+  static double i_max(double v, double m, double hd) { return c * v * m / hd; }
   static double e_max_b(const std::string& wall_type, double hr);
+  // (1 + gain)^n, n = 0, 1, 2 for coarse, default, fine.
+  static double refinement(const std::string& resolution, double gain);
 };
 
 // The executor cannot do its work (no `sbatch`, a refused submission, an
@@ -99,6 +111,9 @@ struct SlurmOptions {
   std::string tag;                     // the study's identity in job names (slurm_job_tag)
 };
 std::unique_ptr<Executor> make_slurm_executor(SlurmOptions opt, std::string whipple_binary);
+// local (the default), slurm or fake.
+std::unique_ptr<Executor> make_executor(const std::string& kind, int jobs, const std::string& whipple_binary,
+                                        const SlurmOptions& slurm);
 // Throws ExecutorError when sbatch, squeue or scancel is missing or squeue
 // cannot reach the controller; called before anything is written.
 void slurm_preflight();

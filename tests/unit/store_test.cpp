@@ -1,6 +1,7 @@
 // The SQLite store: schema versions and migrations, WAL, the life of a run
-// (start, fail and retry, complete), one row per (series, value), read-only
-// opening and the read-only guard on user SQL.
+// (start, fail and retry, complete), one row per (series, value), check runs
+// beside a series' own runs, read-only opening and the read-only guard on
+// user SQL.
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
@@ -93,8 +94,125 @@ TEST(Store, OpensAnOlderSchemaAndMigratesIt) {
   }
   Store s = Store::open(t.path, OpenMode::ReadWrite);
   EXPECT_EQ(s.schema_version(), latest_schema_version());
-  // Migration 2 made the views.
-  EXPECT_EQ(scalar(s, "SELECT count(*) FROM sqlite_master WHERE type = 'view'"), 3);
+  // Migration 2 made three views, migration 3 remade them and added checks_view.
+  EXPECT_EQ(scalar(s, "SELECT count(*) FROM sqlite_master WHERE type = 'view'"), 4);
+}
+
+namespace {
+// A database as whipple left it at schema version 2: one study, one series,
+// one completed run with Ê_max (and no Î_max: version 2 had no column for it).
+void write_version_2(const std::string& path) {
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  for (int v = 0; v < 2; ++v) ASSERT_EQ(sqlite3_exec(db, migrations()[v].sql, nullptr, nullptr, nullptr), SQLITE_OK);
+  const char* rows =
+      "INSERT INTO studies (id, name, spec_hash, spec_path, spec_text, created_at, code_version) "
+      "VALUES (1, 'old', 'h', 'old.yaml', 'study: {}', 't', 'v');"
+      "INSERT INTO series (id, study_id, key, ordinal, kind, wall_type, variable, bracket_lo, bracket_hi, "
+      "bound_lo, bound_hi, tolerance, resolution, sp_is_failure, inputs_json, state, e_max_b) "
+      "VALUES (1, 1, 'a', 0, 'threshold', '1', 'velocity', 2000, 4000, 2000, 4000, 50, 'coarse', 0, '{}', "
+      "'converged', 715000);"
+      "INSERT INTO runs (id, series_id, seq, value, state, outcome, e_max, run_dir) "
+      "VALUES (7, 1, 1, 3000, 'completed', 'NP', 650000, '/r');"
+      "PRAGMA user_version = 2;";
+  ASSERT_EQ(sqlite3_exec(db, rows, nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(db);
+}
+}  // namespace
+
+TEST(Store, MigrationFromVersion2KeepsOldRowsWithImpulseAbsent) {
+  TempDb t;
+  write_version_2(t.path);
+  {
+    // Read-only, a version-2 file is read as it is: its runs lack Î_max.
+    Store ro = Store::open(t.path, OpenMode::ReadOnly);
+    EXPECT_EQ(ro.schema_version(), 2);
+    const auto runs = ro.runs_of_series(1);
+    ASSERT_EQ(runs.size(), 1u);
+    EXPECT_FALSE(runs[0].i_max.has_value());
+    EXPECT_TRUE(ro.runs_of_series(1, RunKind::Check).empty());
+    EXPECT_FALSE(ro.series_of_study(1).at(0).i_max_b.has_value());
+  }
+  Store s = Store::open(t.path, OpenMode::ReadWrite);
+  EXPECT_EQ(s.schema_version(), 3);
+  // The run keeps its id, value, outcome and Ê_max; Î_max is absent (NULL), not 0.
+  const auto runs = s.runs_of_series(1);
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0].id, 7);
+  EXPECT_DOUBLE_EQ(runs[0].value, 3000.0);
+  EXPECT_EQ(runs[0].outcome, "NP");
+  EXPECT_DOUBLE_EQ(*runs[0].e_max, 650000.0);
+  EXPECT_FALSE(runs[0].i_max.has_value());
+  EXPECT_EQ(runs[0].end_reason, "");
+  EXPECT_EQ(runs[0].check_resolution, "");
+  EXPECT_EQ(scalar(s, "SELECT count(*) FROM runs WHERE i_max IS NULL"), 1);
+  const SeriesRecord se = s.series_of_study(1).at(0);
+  EXPECT_DOUBLE_EQ(*se.e_max_b, 715000.0);
+  EXPECT_FALSE(se.i_max_b.has_value());
+  EXPECT_FALSE(se.i_max_overlap);
+  // The views show the new columns, the old values in display units.
+  const Table v = s.select_view("runs_view", {{"run_id", "=", std::int64_t{7}}});
+  ASSERT_EQ(v.rows.size(), 1u);
+  const auto col = [&](const std::string& name) {
+    for (std::size_t c = 0; c < v.columns.size(); ++c)
+      if (v.columns[c] == name) return v.rows[0][c];
+    ADD_FAILURE() << "no column " << name;
+    return Cell{};
+  };
+  EXPECT_DOUBLE_EQ(std::get<double>(col("e_max_MJ_m2")), 0.65);
+  EXPECT_TRUE(std::holds_alternative<std::monostate>(col("i_max_kN_s_m2")));
+  // The next run of the series continues its sequence.
+  EXPECT_EQ(s.start_run(1, 3500.0, "/r2", "h", "", "t", "h", "c").seq, 2);
+}
+
+TEST(Store, CheckRunsLiveBesideTheSeriesRunsAtTheSameValue) {
+  TempDb t;
+  Store s = Store::open(t.path, OpenMode::ReadWrite);
+  std::int64_t study = 0;
+  const std::int64_t series = make_series(s, &study);
+  const RunRecord own = s.start_run(series, 3000.0, "/a", "h", "", "t", "abc", "c");
+  const RunRecord check = s.start_run(series, 3000.0, "/a-default", "h", "", "t", "abc", "c", "default");
+  // Same value, its own row and sequence number.
+  EXPECT_NE(check.id, own.id);
+  EXPECT_EQ(check.seq, 2);
+  EXPECT_EQ(check.check_resolution, "default");
+  // Asked again: the same check row.
+  EXPECT_EQ(s.start_run(series, 3000.0, "/x", "h", "", "t", "abc", "c", "default").id, check.id);
+  RunEnd ok;
+  ok.completed = true;
+  ok.outcome = "P";
+  ok.e_max = 0.8e6;
+  ok.i_max = 520.0;
+  ok.i_max_x = 0.002;
+  ok.end_reason = "perforated";
+  ok.wall_seconds = 40.0;
+  s.finish_run(check.id, ok, 3);
+  // The series' own runs never include the check run, and the reverse.
+  ASSERT_EQ(s.runs_of_series(series).size(), 1u);
+  EXPECT_EQ(s.runs_of_series(series)[0].id, own.id);
+  const auto checks = s.runs_of_series(series, RunKind::Check);
+  ASSERT_EQ(checks.size(), 1u);
+  EXPECT_DOUBLE_EQ(*checks[0].i_max, 520.0);
+  EXPECT_DOUBLE_EQ(*checks[0].i_max_x, 0.002);
+  EXPECT_EQ(checks[0].end_reason, "perforated");
+  EXPECT_EQ(s.runs_of_study(study).size(), 1u);
+  EXPECT_EQ(s.runs_of_study(study, RunKind::Check).size(), 1u);
+  EXPECT_EQ(s.running_runs(study).size(), 1u);  // the own run, still running
+  EXPECT_TRUE(s.running_runs(study, RunKind::Check).empty());
+  // checks_view pairs it with the series' run at the same value.
+  const Table v = s.select_view("checks_view", {});
+  ASSERT_EQ(v.rows.size(), 1u);
+  EXPECT_EQ(s.select_view("runs_view", {}).rows.size(), 1u);
+  // In the cost estimate a check run counts at its own preset, the series'
+  // run at the series' (coarse).
+  ok.wall_seconds = 10.0;
+  s.finish_run(own.id, ok, 3);
+  const auto by = s.wall_seconds_by_resolution();
+  ASSERT_EQ(by.size(), 2u);
+  EXPECT_EQ(std::get<0>(by[0]), "coarse");
+  EXPECT_DOUBLE_EQ(std::get<1>(by[0]), 10.0);
+  EXPECT_EQ(std::get<0>(by[1]), "default");
+  EXPECT_DOUBLE_EQ(std::get<1>(by[1]), 40.0);
 }
 
 TEST(Store, RefusesANewerSchema) {
