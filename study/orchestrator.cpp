@@ -309,7 +309,10 @@ int run_study(const StudySpec& spec, const StudyRunOptions& opt, std::ostream& o
     SeriesProgress p = derive_progress(it.rec, it.runs);
     const bool changed = p.state != it.rec.state || p.safe != it.rec.bracket_safe ||
                          p.fail != it.rec.bracket_fail || p.e_max_b.value != it.rec.e_max_b ||
-                         p.e_max_b.uncertainty != it.rec.e_max_b_uncertainty ||
+                         p.e_max_b.half_gap != it.rec.e_max_b_uncertainty ||
+                         p.e_max_b.overlap != it.rec.e_max_overlap || p.i_max_b.value != it.rec.i_max_b ||
+                         p.i_max_b.half_gap != it.rec.i_max_b_uncertainty ||
+                         p.i_max_b.overlap != it.rec.i_max_overlap ||
                          p.threshold != it.rec.threshold || p.message != it.rec.message;
     it.progress = p;
     // Pending rows no longer needed (none in a plain search; kept honest).

@@ -88,10 +88,12 @@ SeriesProgress derive_progress(const db::SeriesRecord& series, const std::vector
         missing_outcome = true;
         missing_value = r.value;
       }
-      const bool failure = r.outcome == "P" || (series.sp_is_failure && r.outcome == "SP");
-      // Ê_max,b needs an outcome: debris-only runs keep Ê_max but no side.
+      const bool failure = db::counts_as_failure(series, r.outcome);
+      // The metrics at the limit need an outcome: debris-only runs keep
+      // their Ê_max and Î_max but have no side.
       if (!r.outcome.empty() || series.kind == "sweep")
-        obs.push_back({r.value, failure, r.outcome.empty() ? std::nullopt : r.e_max});
+        obs.push_back({r.value, failure, r.outcome.empty() ? std::nullopt : r.e_max,
+                       r.outcome.empty() ? std::nullopt : r.i_max});
     } else if (r.state == "running") {
       ++p.running;
     } else if (r.state == "failed") {
@@ -107,7 +109,8 @@ SeriesProgress derive_progress(const db::SeriesRecord& series, const std::vector
   p.fail = st.fail;
   p.threshold = st.threshold;
   p.threshold_uncertainty = st.threshold_uncertainty;
-  p.e_max_b = e_max_at_limit(obs);
+  p.e_max_b = metric_at_limit(obs, db::Metric::EMax);
+  p.i_max_b = metric_at_limit(obs, db::Metric::IMax);
   p.message = st.message;
   if (missing_outcome) {
     p.state = "failed";
@@ -155,8 +158,11 @@ void apply_progress(db::SeriesRecord& r, const SeriesProgress& p) {
   r.threshold = p.threshold;
   r.threshold_uncertainty = p.threshold_uncertainty;
   r.e_max_b = p.e_max_b.value;
-  r.e_max_b_uncertainty = p.e_max_b.uncertainty;
+  r.e_max_b_uncertainty = p.e_max_b.half_gap;
   r.e_max_overlap = p.e_max_b.overlap;
+  r.i_max_b = p.i_max_b.value;
+  r.i_max_b_uncertainty = p.i_max_b.half_gap;
+  r.i_max_overlap = p.i_max_b.overlap;
   r.message = p.message;
 }
 
@@ -235,74 +241,136 @@ void print_plan(std::ostream& out, const StudySpec& study, const std::vector<Ser
   out << "  nothing was run or written (dry run)\n";
 }
 
-void print_status(std::ostream& out, db::Store& store, const db::StudyRecord& study) {
-  out << "study " << study.name << "  (file " << study.spec_path << ", hash "
-      << study.spec_hash.substr(0, 12) << ", created " << study.created_at << ")\n";
-  const auto series = store.series_of_study(study.id);
-  const auto runs = store.runs_of_study(study.id);
-  std::map<std::int64_t, std::vector<db::RunRecord>> by_series;
-  std::map<std::string, int> by_state;
-  for (const auto& r : runs) {
-    by_series[r.series_id].push_back(r);
-    ++by_state[r.state];
-  }
-  struct Row {
-    std::string key, state, bracket, runs, threshold, emaxb, note;
-  };
-  std::vector<Row> rows;
-  rows.push_back({"series", "state", "bracket (safe .. fails)", "runs c/r/f", "threshold",
-                  "E_max,b [MJ/m^2]", ""});
-  char b[160];
-  for (const auto& s : series) {
-    const SeriesProgress p = derive_progress(s, by_series[s.id]);
-    const auto v = series_variable(s);
-    Row row;
-    row.key = s.key;
-    row.state = p.state;
-    auto f = [&](const std::optional<double>& x) { return x && v ? format_value(*v, *x) : std::string("?"); };
-    if (s.kind == "sweep") row.bracket = std::to_string(p.completed) + "/" + std::to_string(sweep_values(s).size()) + " values";
-    else row.bracket = f(p.safe) + " .. " + f(p.fail);
-    row.runs = std::to_string(p.completed) + "/" + std::to_string(p.running) + "/" + std::to_string(p.failed);
-    if (p.threshold && v) row.threshold = format_value(*v, *p.threshold) + " ± " + format_value(*v, *p.threshold_uncertainty);
-    if (p.e_max_b.value) {
-      std::snprintf(b, sizeof b, "%.4g ± %.2g", *p.e_max_b.value * 1e-6, *p.e_max_b.uncertainty * 1e-6);
-      row.emaxb = b;
-      if (p.e_max_b.overlap) row.note = "OVERLAP: E_max does not separate P from NP here";
-    } else if (s.kind == "sweep") {
-      // Debris only: the range of the threat's E_max over the sweep.
-      double lo = INFINITY, hi = -INFINITY;
-      for (const auto& r : by_series[s.id])
-        if (r.state == "completed" && r.e_max) {
-          lo = std::min(lo, *r.e_max);
-          hi = std::max(hi, *r.e_max);
-        }
-      if (lo <= hi) {
-        std::snprintf(b, sizeof b, "E_max %.4g .. %.4g", lo * 1e-6, hi * 1e-6);
-        row.emaxb = b;
-      }
+namespace {
+
+std::string metric_text(const MetricAtLimit& m, double scale) {
+  if (!m.value) return "";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.4g ± %.2g", *m.value * scale, *m.half_gap * scale);
+  return b;
+}
+
+std::string percent(const std::optional<double>& x) {
+  if (!x) return "n/a";
+  char b[32];
+  std::snprintf(b, sizeof b, "%+.1f%%", *x * 100);
+  return b;
+}
+
+int completed_checks(const db::ResolutionCheck& c) {
+  int n = 0;
+  for (const auto* r : {&c.safe_check, &c.fail_check}) n += *r && (*r)->state == "completed";
+  return n;
+}
+
+// Debris only: the range of the threat's Ê_max over the sweep.
+std::string sweep_e_max_range(const std::vector<db::RunRecord>& runs) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (const auto& r : runs)
+    if (r.state == "completed" && r.e_max) {
+      lo = std::min(lo, *r.e_max);
+      hi = std::max(hi, *r.e_max);
     }
-    if (!p.message.empty()) row.note += (row.note.empty() ? "" : "; ") + p.message;
-    rows.push_back(row);
-  }
-  std::size_t w[6] = {0, 0, 0, 0, 0, 0};
+  if (lo > hi) return "";
+  char b[96];
+  std::snprintf(b, sizeof b, "E_max %.4g .. %.4g", lo * 1e-6, hi * 1e-6);
+  return b;
+}
+
+struct StatusRow {
+  std::vector<std::string> cells;
+  std::string note;
+};
+
+StatusRow status_row(const db::SeriesRecord& s, const std::vector<db::RunRecord>& runs,
+                     const std::vector<db::RunRecord>& checks) {
+  const SeriesProgress p = derive_progress(s, runs);
+  const auto v = series_variable(s);
+  auto f = [&](const std::optional<double>& x) { return x && v ? format_value(*v, *x) : std::string("?"); };
+  const std::string bracket = s.kind == "sweep"
+                                  ? std::to_string(p.completed) + "/" + std::to_string(sweep_values(s).size()) + " values"
+                                  : f(p.safe) + " .. " + f(p.fail);
+  const std::string counts =
+      std::to_string(p.completed) + "/" + std::to_string(p.running) + "/" + std::to_string(p.failed);
+  const std::string threshold =
+      p.threshold && v ? format_value(*v, *p.threshold) + " ± " + format_value(*v, *p.threshold_uncertainty) : "";
+  std::string emaxb = metric_text(p.e_max_b, 1e-6);
+  if (emaxb.empty() && s.kind == "sweep") emaxb = sweep_e_max_range(runs);
+  // The check of the series as derived from its runs, like the rest of the row.
+  db::SeriesRecord derived = s;
+  apply_progress(derived, p);
+  const db::ResolutionCheck check = db::derive_check(derived, runs, checks);
+  StatusRow row{{s.key, p.state, bracket, counts, threshold, emaxb, metric_text(p.i_max_b, 1e-3),
+                 db::separating_text(db::which_separate(p.e_max_b, p.i_max_b), "E_max", "I_max"), check_text(check)},
+                ""};
+  std::vector<std::string> notes;
+  if (p.e_max_b.overlap) notes.push_back("OVERLAP: E_max does not separate P from NP here");
+  if (p.i_max_b.overlap) notes.push_back("OVERLAP: I_max does not separate P from NP here");
+  if (!p.message.empty()) notes.push_back(p.message);
+  if (!check.message.empty()) notes.push_back("check: " + check.message);
+  for (const auto& n : notes) row.note += (row.note.empty() ? "" : "; ") + n;
+  return row;
+}
+
+void print_rows(std::ostream& out, const std::vector<StatusRow>& rows) {
+  std::vector<std::size_t> w(rows.front().cells.size(), 0);
+  for (const auto& r : rows)
+    for (std::size_t k = 0; k < w.size(); ++k) w[k] = std::max(w[k], r.cells[k].size());
   for (const auto& r : rows) {
-    const std::string* c[6] = {&r.key, &r.state, &r.bracket, &r.runs, &r.threshold, &r.emaxb};
-    for (int k = 0; k < 6; ++k) w[k] = std::max(w[k], c[k]->size());
-  }
-  for (const auto& r : rows) {
-    const std::string* c[6] = {&r.key, &r.state, &r.bracket, &r.runs, &r.threshold, &r.emaxb};
     out << " ";
-    for (int k = 0; k < 6; ++k) {
-      out << ' ' << *c[k];
-      if (k < 5) out << std::string(w[k] - c[k]->size(), ' ');
+    for (std::size_t k = 0; k < w.size(); ++k) {
+      out << ' ' << r.cells[k];
+      if (k + 1 < w.size()) out << std::string(w[k] - r.cells[k].size(), ' ');
     }
     if (!r.note.empty()) out << "  " << r.note;
     out << "\n";
   }
-  out << "  runs by state:";
-  for (const char* st : {"completed", "running", "pending", "failed", "cancelled"})
-    out << " " << st << " " << (by_state.count(st) ? by_state[st] : 0);
-  out << "\n";
+}
+
+}  // namespace
+
+std::string check_text(const db::ResolutionCheck& c) {
+  using db::CheckState;
+  switch (c.state) {
+    case CheckState::NotApplicable: return "";
+    case CheckState::AtFinest: return "at fine: cannot be checked";
+    case CheckState::NotChecked: return "not checked";
+    case CheckState::Incomplete: return c.resolution + ": " + std::to_string(completed_checks(c)) + "/2 runs done";
+    case CheckState::Failed: return c.resolution + ": a check run FAILED";
+    case CheckState::Held:
+    case CheckState::Changed:
+      return std::string(c.state == CheckState::Held ? "held" : "CHANGED") + " at " + c.resolution +
+             " (E_max,b " + percent(c.e_change) + ", I_max,b " + percent(c.i_change) + ")";
+  }
+  return "";
+}
+
+void print_status(std::ostream& out, db::Store& store, const db::StudyRecord& study) {
+  out << "study " << study.name << "  (file " << study.spec_path << ", hash "
+      << study.spec_hash.substr(0, 12) << ", created " << study.created_at << ")\n";
+  std::map<std::int64_t, std::vector<db::RunRecord>> by_series, checks;
+  std::map<std::string, int> by_state, check_states;
+  for (const auto& r : store.runs_of_study(study.id)) {
+    by_series[r.series_id].push_back(r);
+    ++by_state[r.state];
+  }
+  for (const auto& r : store.runs_of_study(study.id, db::RunKind::Check)) {
+    checks[r.series_id].push_back(r);
+    ++check_states[r.state];
+  }
+  std::vector<StatusRow> rows = {{{"series", "state", "bracket (safe .. fails)", "runs c/r/f", "threshold",
+                                   "E_max,b [MJ/m^2]", "I_max,b [kN s/m^2]", "separates", "resolution check"},
+                                  ""}};
+  for (const auto& s : store.series_of_study(study.id)) rows.push_back(status_row(s, by_series[s.id], checks[s.id]));
+  print_rows(out, rows);
+  auto counts = [&](const char* what, std::map<std::string, int>& m) {
+    out << "  " << what << ":";
+    for (const char* st : {"completed", "running", "pending", "failed", "cancelled"})
+      out << " " << st << " " << (m.count(st) ? m[st] : 0);
+    out << "\n";
+  };
+  counts("runs by state", by_state);
+  if (!check_states.empty()) counts("check runs by state", check_states);
 }
 
 }  // namespace whipple::study

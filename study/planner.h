@@ -26,7 +26,7 @@ struct SeriesProgress {
   std::vector<double> next;     // values to run now
   std::optional<double> safe, fail;
   std::optional<double> threshold, threshold_uncertainty;
-  EmaxAtLimit e_max_b;
+  MetricAtLimit e_max_b, i_max_b;
   std::string message;
   int completed = 0, running = 0, failed = 0, pending = 0;
   bool terminal() const { return state != "pending" && state != "searching"; }
@@ -56,8 +56,11 @@ void print_plan(std::ostream& out, const StudySpec& study, const std::vector<Ser
                 const CostModel& model, int jobs, int threads_per_job);
 
 // The state of a stored study: per series its state, bracket, runs,
-// threshold and Ê_max,b (with the overlap flag), then the runs per state.
+// threshold, Ê_max,b and Î_max,b (each with its overlap note), which of them
+// separate the outcomes, and the resolution check; then the runs per state.
 // Derived from the runs, as the orchestrator derives it.
 void print_status(std::ostream& out, db::Store& store, const db::StudyRecord& study);
+// One line on a series' resolution check: "held at default (E_max,b +1.2%, I_max,b -0.4%)", ...
+std::string check_text(const db::ResolutionCheck& c);
 
 }  // namespace whipple::study

@@ -98,19 +98,10 @@ SearchStatus derive_search(const SearchSettings& s, const std::vector<Observatio
   return out;
 }
 
-EmaxAtLimit e_max_at_limit(const std::vector<Observation>& done) {
-  EmaxAtLimit r;
-  for (const Observation& o : done) {
-    if (!o.e_max) continue;
-    if (o.failure) r.min_fail = r.min_fail ? std::min(*r.min_fail, *o.e_max) : *o.e_max;
-    else r.max_safe = r.max_safe ? std::max(*r.max_safe, *o.e_max) : *o.e_max;
-  }
-  if (r.min_fail && r.max_safe) {
-    r.value = 0.5 * (*r.min_fail + *r.max_safe);
-    r.uncertainty = 0.5 * std::abs(*r.min_fail - *r.max_safe);
-    r.overlap = *r.min_fail < *r.max_safe;
-  }
-  return r;
+MetricAtLimit metric_at_limit(const std::vector<Observation>& done, db::Metric m) {
+  std::vector<db::MetricSample> samples;
+  for (const Observation& o : done) samples.push_back({m == db::Metric::EMax ? o.e_max : o.i_max, o.failure});
+  return db::separate(samples);
 }
 
 int bisection_runs(const SearchSettings& s) {
@@ -135,7 +126,7 @@ int max_search_runs(const SearchSettings& s) {
       if (st.state != SearchState::Searching) break;
       for (double v : st.next) {
         const bool fail = s.failure_side == FailureSide::Above ? v >= t : v <= t;
-        done.push_back({v, fail, std::nullopt});
+        done.push_back({v, fail, std::nullopt, std::nullopt});
       }
     }
     worst = std::max(worst, static_cast<int>(done.size()));

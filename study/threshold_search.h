@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "db/limits.h"
+
 namespace whipple::study {
 
 // Which side of the threshold fails: impact velocity and projectile mass fail
@@ -33,6 +35,7 @@ struct Observation {
   double value = 0;
   bool failure = false;
   std::optional<double> e_max;  // J/m²
+  std::optional<double> i_max;  // N s/m²; absent where the run did not record it
 };
 
 enum class SearchState { Searching, Converged, NoLimitInRange, Inconsistent };
@@ -48,16 +51,12 @@ struct SearchStatus {
 
 SearchStatus derive_search(const SearchSettings& s, const std::vector<Observation>& done);
 
-// Ê_max,b: the midpoint between the smallest Ê_max of the failing runs and the
-// largest Ê_max of the safe runs, with half the gap as its uncertainty. When
-// the smallest failing Ê_max is below the largest safe one, Ê_max does not
-// separate the outcomes of this series: overlap is set (and reported).
-struct EmaxAtLimit {
-  std::optional<double> value, uncertainty;
-  std::optional<double> min_fail, max_safe;
-  bool overlap = false;
-};
-EmaxAtLimit e_max_at_limit(const std::vector<Observation>& done);
+// A metric at the limit (Ê_max,b, Î_max,b): the midpoint between the smallest
+// value of the failing runs and the largest of the safe runs, with half the
+// gap as its uncertainty and the overlap flag when the metric does not
+// separate the outcomes of this series (db::separate, the one home of the rule).
+using MetricAtLimit = db::Separation;
+MetricAtLimit metric_at_limit(const std::vector<Observation>& done, db::Metric m);
 
 // Runs a plain bisection takes when the first bracket straddles the limit:
 // the two ends, then ceil(log2((hi - lo) / tolerance)) midpoints.

@@ -132,21 +132,43 @@ TEST(ThresholdSearch, MaxRunsBoundsEveryThreshold) {
 
 TEST(ThresholdSearch, EmaxAtLimitIsMidpointOfSmallestPerforatingAndLargestSafe) {
   // Ê_max (MJ/m²) rising with V; P at 0.75 and 0.90, NP at 0.50 and 0.68.
-  std::vector<Observation> runs = {{3000, false, 0.50e6}, {3400, false, 0.68e6},
-                                   {3600, true, 0.75e6}, {4000, true, 0.90e6}};
-  const EmaxAtLimit e = e_max_at_limit(runs);
+  std::vector<Observation> runs = {{3000, false, 0.50e6, {}}, {3400, false, 0.68e6, {}},
+                                   {3600, true, 0.75e6, {}}, {4000, true, 0.90e6, {}}};
+  const MetricAtLimit e = metric_at_limit(runs, whipple::db::Metric::EMax);
   ASSERT_TRUE(e.value.has_value());
-  EXPECT_DOUBLE_EQ(*e.value, 0.715e6);       // (0.68 + 0.75) / 2
-  EXPECT_DOUBLE_EQ(*e.uncertainty, 0.035e6);  // (0.75 - 0.68) / 2
+  EXPECT_DOUBLE_EQ(*e.value, 0.715e6);     // (0.68 + 0.75) / 2
+  EXPECT_DOUBLE_EQ(*e.half_gap, 0.035e6);  // (0.75 - 0.68) / 2
   EXPECT_FALSE(e.overlap);
   // A perforation below a non-perforation's Ê_max: reported as overlap.
-  runs.push_back({3500, true, 0.60e6});
-  const EmaxAtLimit o = e_max_at_limit(runs);
+  runs.push_back({3500, true, 0.60e6, {}});
+  const MetricAtLimit o = metric_at_limit(runs, whipple::db::Metric::EMax);
   EXPECT_TRUE(o.overlap);
-  EXPECT_DOUBLE_EQ(*o.value, 0.64e6);       // (0.60 + 0.68) / 2
-  EXPECT_DOUBLE_EQ(*o.uncertainty, 0.04e6);
+  EXPECT_DOUBLE_EQ(*o.value, 0.64e6);  // (0.60 + 0.68) / 2
+  EXPECT_DOUBLE_EQ(*o.half_gap, 0.04e6);
   // Only one side: no Ê_max,b.
-  EXPECT_FALSE(e_max_at_limit({{3000, false, 0.5e6}}).value.has_value());
+  EXPECT_FALSE(metric_at_limit({{3000, false, 0.5e6, {}}}, whipple::db::Metric::EMax).value.has_value());
+}
+
+TEST(ThresholdSearch, EachMetricHasItsOwnMidpointHalfGapAndOverlap) {
+  // Î_max (N s/m²) of the same runs: the smallest failing Î is 480 (at 3600),
+  // the largest safe 500 (at 3400): Î overlaps while Ê separates.
+  const std::vector<Observation> runs = {{3000, false, 0.50e6, 450.0}, {3400, false, 0.68e6, 500.0},
+                                         {3600, true, 0.75e6, 480.0}, {4000, true, 0.90e6, 560.0}};
+  const MetricAtLimit e = metric_at_limit(runs, whipple::db::Metric::EMax);
+  const MetricAtLimit i = metric_at_limit(runs, whipple::db::Metric::IMax);
+  EXPECT_FALSE(e.overlap);
+  EXPECT_TRUE(i.overlap);
+  EXPECT_DOUBLE_EQ(*i.value, 490.0);   // (480 + 500) / 2, still given
+  EXPECT_DOUBLE_EQ(*i.half_gap, 10.0);  // |480 - 500| / 2
+  EXPECT_EQ(whipple::db::which_separate(e, i), whipple::db::Separating::EOnly);
+  // Runs without Î_max (older results) are left out of Î, never read as 0:
+  // without the 3400 run's Î the largest safe Î is 450, and Î separates.
+  std::vector<Observation> old = runs;
+  old[1].i_max.reset();
+  const MetricAtLimit i2 = metric_at_limit(old, whipple::db::Metric::IMax);
+  EXPECT_FALSE(i2.overlap);
+  EXPECT_DOUBLE_EQ(*i2.value, 465.0);  // (450 + 480) / 2
+  EXPECT_EQ(whipple::db::which_separate(e, i2), whipple::db::Separating::Both);
 }
 
 TEST(ThresholdSearch, InconsistentOutcomesAreReported) {
