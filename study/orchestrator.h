@@ -9,6 +9,7 @@
 #include <memory>
 #include <string>
 
+#include "study/db_lock.h"
 #include "study/executor.h"
 #include "study/study_spec.h"
 
@@ -31,11 +32,6 @@ class StudyChangedError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
-// Another orchestrator holds this database (exit status 1).
-class StudyBusyError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 // Returns 0 when every series reached an end (converged, no limit, done),
 // 1 when a series failed, 130 when interrupted (SIGINT / SIGTERM).
@@ -43,6 +39,10 @@ int run_study(const StudySpec& spec, const StudyRunOptions& opt, std::ostream& o
 
 // The directory that holds the run directories of a database.
 std::string runs_root(const std::string& db_path);
+// The root of one study's run directories (--runs-dir, else runs_root).
+std::string study_runs_root(const StudyRunOptions& opt, const db::StudyRecord& study);
+// The executor the options name (local, slurm or fake), for this study.
+std::unique_ptr<Executor> executor_for(const StudyRunOptions& opt, const db::StudyRecord& study);
 
 // `whipple cancel`: stops the `whipple run` working on the study (SIGTERM;
 // one of a SLURM study leaves its jobs, one of local runs stops them), then
