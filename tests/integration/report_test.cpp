@@ -16,14 +16,13 @@
 
 #include "db/store.h"
 #include "reports/report.h"
+#include "support/cli.h"
 #include "support/files.h"
 
 namespace fs = std::filesystem;
 using namespace whipple::db;
 
 namespace {
-
-const std::string kBin = WHIPPLE_BINARY;
 
 using whipple::test_support::slurp;
 
@@ -37,31 +36,10 @@ struct Scratch {
   ~Scratch() { fs::remove_all(dir); }
 };
 
-struct Result {
-  int status = -1;
-  std::string out, err;
-};
+using Result = whipple::test_support::CliResult;
 
 Result cli(const fs::path& scratch, const std::vector<std::string>& args, const std::vector<std::string>& env = {}) {
-  static int n = 0;
-  const fs::path o = scratch / ("out" + std::to_string(++n)), e = scratch / ("err" + std::to_string(n));
-  const pid_t pid = fork();
-  if (pid == 0) {
-    for (const auto& v : env) putenv(const_cast<char*>(v.c_str()));
-    if (!freopen(o.c_str(), "w", stdout) || !freopen(e.c_str(), "w", stderr)) _exit(126);
-    std::vector<char*> a{const_cast<char*>(kBin.c_str())};
-    for (const auto& s : args) a.push_back(const_cast<char*>(s.c_str()));
-    a.push_back(nullptr);
-    execv(kBin.c_str(), a.data());
-    _exit(127);
-  }
-  int st = 0;
-  waitpid(pid, &st, 0);
-  Result r;
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -WTERMSIG(st);
-  r.out = slurp(o);
-  r.err = slurp(e);
-  return r;
+  return whipple::test_support::run_whipple(scratch, args, env);
 }
 
 struct FixtureRun {

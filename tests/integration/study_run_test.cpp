@@ -22,6 +22,7 @@
 
 #include "db/store.h"
 #include "study/executor.h"
+#include "support/cli.h"
 #include "support/files.h"
 
 namespace fs = std::filesystem;
@@ -30,57 +31,24 @@ using whipple::db::Store;
 
 namespace {
 
-const std::string kBin = WHIPPLE_BINARY;
 const fs::path kData = fs::path(WHIPPLE_TEST_SOURCE_DIR) / "tests" / "integration" / "data";
 
-struct Scratch {
-  fs::path dir;
-  explicit Scratch(const std::string& tag) {
-    dir = fs::temp_directory_path() / ("whipple_study_run_" + tag + "_" + std::to_string(getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~Scratch() { fs::remove_all(dir); }
+struct Scratch : whipple::test_support::ScratchDir {
+  explicit Scratch(const std::string& tag) : ScratchDir("whipple_study_run_" + tag) {}
   std::string db() const { return (dir / "s.db").string(); }
 };
 
-struct Result {
-  int status = -1;
-  std::string out, err;
-};
-
+using Result = whipple::test_support::CliResult;
 using whipple::test_support::slurp;
+using whipple::test_support::spawn_whipple;
+using whipple::test_support::wait_status;
 
-// Runs `whipple args...` with extra environment; returns status and output.
 pid_t spawn(const std::vector<std::string>& args, const fs::path& out, const fs::path& err,
             const std::vector<std::string>& env = {}) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    for (const auto& e : env) putenv(const_cast<char*>(e.c_str()));
-    freopen(out.c_str(), "w", stdout);
-    freopen(err.c_str(), "w", stderr);
-    std::vector<char*> a;
-    a.push_back(const_cast<char*>(kBin.c_str()));
-    for (const auto& s : args) a.push_back(const_cast<char*>(s.c_str()));
-    a.push_back(nullptr);
-    execv(kBin.c_str(), a.data());
-    _exit(127);
-  }
-  return pid;
-}
-int wait_status(pid_t pid) {
-  int st = 0;
-  waitpid(pid, &st, 0);
-  return WIFEXITED(st) ? WEXITSTATUS(st) : -WTERMSIG(st);
+  return spawn_whipple(args, out, err, env);
 }
 Result cli(const Scratch& s, const std::vector<std::string>& args, const std::vector<std::string>& env = {}) {
-  static int n = 0;
-  const fs::path o = s.dir / ("out" + std::to_string(++n)), e = s.dir / ("err" + std::to_string(n));
-  Result r;
-  r.status = wait_status(spawn(args, o, e, env));
-  r.out = slurp(o);
-  r.err = slurp(e);
-  return r;
+  return whipple::test_support::run_whipple(s.dir, args, env);
 }
 
 const std::string kStudy = (kData / "study_fake.yaml").string();
