@@ -35,6 +35,7 @@ void register_commands(CLI::App& app) {
   register_simulate(app);
   register_plan(app);
   register_run(app);
+  register_converge(app);
   register_status(app);
   register_cancel(app);
   register_query(app);

@@ -15,6 +15,7 @@
 
 #include "db/store.h"
 #include "solver/output/run_summary.h"
+#include "study/converge.h"
 #include "study/db_lock.h"
 #include "study/planner.h"
 #include "study/progress.h"
@@ -223,6 +224,7 @@ int run_study(const StudySpec& spec, const StudyRunOptions& opt, std::ostream& o
     if (plan.progress(i).state == "failed" || plan.progress(i).state == "inconsistent") exit_code = 1;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   if (!opt.quiet) out << "study " << spec.name << " finished in " << format_duration(wall) << "\n";
+  if (opt.converge) exit_code = std::max(exit_code, converge_study(store, study, {}, opt, out));
   print_status(out, store, study);
   return exit_code;
 }

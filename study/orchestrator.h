@@ -25,6 +25,7 @@ struct StudyRunOptions {
   std::string runs_dir;            // the run directories' root; empty: runs_root(db_path)
   SlurmOptions slurm;              // --executor slurm (its tag is set here)
   bool quiet = false;
+  bool converge = false;           // then check every converged series at the next finer preset
 };
 
 // The refusal of a changed study file (exit status 2, nothing written).
@@ -34,7 +35,9 @@ class StudyChangedError : public std::runtime_error {
 };
 
 // Returns 0 when every series reached an end (converged, no limit, done),
-// 1 when a series failed, 130 when interrupted (SIGINT / SIGTERM).
+// 1 when a series failed, 130 when interrupted (SIGINT / SIGTERM). With
+// opt.converge, the resolution checks follow (converge_study) once every
+// series has ended; their status joins the study's.
 int run_study(const StudySpec& spec, const StudyRunOptions& opt, std::ostream& out);
 
 // The directory that holds the run directories of a database.

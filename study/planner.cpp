@@ -54,6 +54,34 @@ db::SeriesRecord to_record(const StudySpec& study, const SeriesSpec& s, int ordi
 
 std::optional<Variable> series_variable(const db::SeriesRecord& r) { return variable_from_name(r.variable); }
 
+StoredInputs stored_inputs(const db::SeriesRecord& r) {
+  StoredInputs in;
+  in.spec.key = r.key;
+  in.spec.wall_type = r.wall_type;
+  in.spec.wall_thickness = r.wall_thickness_m;
+  in.spec.projectile_mass = r.projectile_mass_kg_per_m;
+  in.spec.shield_thickness = r.shield_thickness_m;
+  in.spec.velocity = r.velocity_m_per_s;
+  in.spec.variable = series_variable(r).value_or(Variable::Velocity);
+  in.spec.sweep = r.kind == "sweep";
+  in.spec.resolution = r.resolution;
+  try {
+    const YAML::Node n = YAML::Load(r.inputs_json);
+    in.scenario = n["scenario"].as<std::string>("");
+    // run_overrides' order: the wall type, the fixed values, the resolution, then the extra pairs.
+    bool extra = false;
+    for (const auto& e : n["set"]) {
+      const std::string kv = e.as<std::string>("");
+      const auto eq = kv.find('=');
+      if (extra && eq != std::string::npos) in.spec.extra_set.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+      extra = extra || kv.rfind(std::string(kResolutionSetKey) + "=", 0) == 0;
+    }
+  } catch (const YAML::Exception&) {
+    in.scenario.clear();  // the caller reports a series it cannot rerun
+  }
+  return in;
+}
+
 SearchSettings search_settings(const db::SeriesRecord& r) {
   SearchSettings s;
   s.lo = r.bracket_lo;

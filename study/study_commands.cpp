@@ -10,6 +10,7 @@
 #include <memory>
 #include <sstream>
 
+#include "study/converge.h"
 #include "study/executor.h"
 #include "study/input_error.h"
 #include "study/orchestrator.h"
@@ -182,6 +183,7 @@ struct StudyCli {
   std::string executor = "local";
   bool quiet = false;
   std::string runs_dir;
+  bool converge = false;
   // --executor slurm
   std::string partition, account, time_limit;
   int max_concurrent = 32;
@@ -271,6 +273,41 @@ void print_slurm_jobs(std::ostream& out, db::Store& store, const db::StudyRecord
   }
 }
 
+StudyRunOptions run_options(const StudyCli& o) {
+  StudyRunOptions opt;
+  opt.db_path = o.db;
+  opt.jobs = o.jobs;
+  opt.threads_per_job = o.threads_per_job;
+  opt.new_study = o.new_study;
+  opt.executor = o.executor;
+  opt.runs_dir = o.runs_dir;
+  opt.quiet = o.quiet;
+  opt.converge = o.converge;
+  return opt;
+}
+
+// Runs a command that writes the store and maps its errors onto exit
+// statuses: refused input 2; a busy database, an executor that cannot work
+// and a store error 1 (db_error_status where the store is the input).
+template <class F>
+void run_command(F&& f, int db_error_status = 1) {
+  int status = 0;
+  try {
+    status = f();
+  } catch (const StudyChangedError& e) {
+    exit_with(2, e.what());
+  } catch (const ConvergeInputError& e) {
+    exit_with(2, e.what());
+  } catch (const StudyBusyError& e) {
+    exit_with(1, e.what());
+  } catch (const ExecutorError& e) {
+    exit_with(1, e.what());
+  } catch (const db::Error& e) {
+    exit_with(db_error_status, e.what());
+  }
+  if (status != 0) throw CLI::RuntimeError(status);
+}
+
 void add_common(CLI::App* cmd, StudyCli& o) {
   cmd->add_option("--db", o.db, "SQLite database of studies and runs (default: whipple.db)");
   cmd->add_option("--jobs,-j", o.jobs, "Simulations at the same time (default 1)")
@@ -329,10 +366,16 @@ void register_run(CLI::App& app) {
   auto* sbatch_arg = cmd->add_option("--sbatch-arg", o->sbatch_args,
                                      "slurm: one more sbatch option, as --sbatch-arg=--qos=long; repeatable");
   cmd->add_flag("--quiet,-q", o->quiet, "Print only errors and the final status");
+  cmd->add_flag("--converge", o->converge,
+                "Once every series has ended, rerun the two runs that bracket each converged threshold at "
+                "the next finer resolution preset (as `whipple converge`); local or fake executor");
   auto* jobs = cmd->get_option("--jobs");
   cmd->callback([o, partition, account, time_limit, max_concurrent, sbatch_arg, jobs]() {
     // Options checked before anything is read or written: exit 2.
     SlurmOptions slurm;
+    if (o->executor == "slurm" && o->converge)
+      exit_with(2, "--converge runs its checks with the local (or fake) executor; run the study with --executor "
+                   "slurm, then `whipple converge` where the database is");
     if (o->executor == "slurm") {
       if (jobs->count() > 0)
         exit_with(2, "--jobs is for local runs; with --executor slurm, --max-concurrent limits the jobs queued or running");
@@ -357,28 +400,27 @@ void register_run(CLI::App& app) {
         if (x->count() > 0) exit_with(2, x->get_name() + " goes with --executor slurm");
     }
     const StudySpec spec = load_study(o->study_file);  // InputError: exit 2, nothing written
-    StudyRunOptions opt;
+    StudyRunOptions opt = run_options(*o);
     opt.slurm = slurm;
-    opt.runs_dir = o->runs_dir;
-    opt.db_path = o->db;
-    opt.jobs = o->jobs;
-    opt.threads_per_job = o->threads_per_job;
-    opt.new_study = o->new_study;
-    opt.executor = o->executor;
-    opt.quiet = o->quiet;
-    int status = 0;
-    try {
-      status = run_study(spec, opt, std::cout);
-    } catch (const StudyChangedError& e) {
-      exit_with(2, e.what());
-    } catch (const StudyBusyError& e) {
-      exit_with(1, e.what());
-    } catch (const ExecutorError& e) {
-      exit_with(1, e.what());
-    } catch (const db::Error& e) {
-      exit_with(1, e.what());
-    }
-    if (status != 0) throw CLI::RuntimeError(status);
+    run_command([&] { return run_study(spec, opt, std::cout); });
+  });
+}
+
+void register_converge(CLI::App& app) {
+  auto o = std::make_shared<StudyCli>();
+  auto ids = std::make_shared<std::vector<std::int64_t>>();
+  CLI::App* cmd = app.add_subcommand(
+      "converge", "Resolution check: rerun the two runs that bracket each converged series' threshold at the "
+                  "next finer preset (coarse -> default -> fine), stored as check runs. Resumes where it stopped.");
+  add_common(cmd, *o);
+  cmd->add_option("--series", *ids, "Only these series (ids as `whipple query series` lists them); repeatable");
+  cmd->add_option("--executor", o->executor, "local (default): `whipple simulate` processes; fake: testing only")
+      ->check(CLI::IsMember({"local", "fake"}));
+  cmd->add_option("--runs-dir", o->runs_dir, "Root of the run directories (default: FILE.runs beside the database)");
+  cmd->add_flag("--quiet,-q", o->quiet, "Print only errors and the checks' summary");
+  cmd->callback([o, ids]() {
+    const StudyRunOptions opt = run_options(*o);
+    run_command([&] { return converge(opt, *ids, std::cout); });
   });
 }
 
@@ -391,19 +433,7 @@ void register_cancel(CLI::App& app) {
   cmd->add_option("--db", o->db, "SQLite database (default: whipple.db)");
   cmd->add_option("--study", *study, "Only this study (default: every current study)");
   cmd->callback([o, study]() {
-    int status = 0;
-    try {
-      status = cancel_study(o->db, *study, std::cout);
-    } catch (const StudyChangedError& e) {
-      exit_with(2, e.what());
-    } catch (const StudyBusyError& e) {
-      exit_with(1, e.what());
-    } catch (const ExecutorError& e) {
-      exit_with(1, e.what());
-    } catch (const db::Error& e) {
-      exit_with(2, e.what());
-    }
-    if (status != 0) throw CLI::RuntimeError(status);
+    run_command([&] { return cancel_study(o->db, *study, std::cout); }, 2);
   });
 }
 
@@ -411,7 +441,8 @@ void register_status(CLI::App& app) {
   auto o = std::make_shared<StudyCli>();
   auto study = std::make_shared<std::string>();
   CLI::App* cmd = app.add_subcommand(
-      "status", "Per series: state, bracket, runs, threshold and E_max,b; runs per state. Read-only.");
+      "status", "Per series: state, bracket, runs, threshold, E_max,b and I_max,b, which of them separate the "
+                "outcomes, the resolution check; runs per state. Read-only.");
   cmd->add_option("--db", o->db, "SQLite database (default: whipple.db)");
   cmd->add_option("--study", *study, "Only this study (default: all current studies)");
   cmd->callback([o, study]() {
@@ -443,10 +474,11 @@ void register_query(CLI::App& app) {
   };
   auto q = std::make_shared<Q>();
   CLI::App* cmd = app.add_subcommand(
-      "query", "Read the store: series, runs or limits, filtered by --where, as a table, CSV or JSON; "
+      "query", "Read the store: series, runs, limits or checks, filtered by --where, as a table, CSV or JSON; "
                "or any read-only SQL with --sql. Read-only.");
   cmd->add_option("--db", q->db, "SQLite database (default: whipple.db)");
-  cmd->add_option("what", q->what, "series | runs | limits")->check(CLI::IsMember({"series", "runs", "limits"}));
+  cmd->add_option("what", q->what, "series | runs | limits | checks")
+      ->check(CLI::IsMember({"series", "runs", "limits", "checks"}));
   cmd->add_option("--where,-w", q->where,
                   "A condition `column OP value` (OP: = != < <= > >= ~ for LIKE); repeat to AND them");
   cmd->add_option("--format,-f", q->format, "table (default), csv or json")
@@ -454,8 +486,8 @@ void register_query(CLI::App& app) {
   cmd->add_option("--sql", q->sql, "A read-only SQL statement (SELECT ...) over the tables and views");
   cmd->callback([q]() {
     if (q->sql.empty() == q->what.empty())
-      exit_with(2, "give either series|runs|limits or --sql \"SELECT ...\"");
-    if (!q->sql.empty() && !q->where.empty()) exit_with(2, "--where goes with series|runs|limits, not --sql");
+      exit_with(2, "give either series|runs|limits|checks or --sql \"SELECT ...\"");
+    if (!q->sql.empty() && !q->where.empty()) exit_with(2, "--where goes with series|runs|limits|checks, not --sql");
     const TableFormat f = q->format == "csv" ? TableFormat::Csv
                           : q->format == "json" ? TableFormat::Json : TableFormat::Table;
     try {

@@ -1,12 +1,13 @@
 #pragma once
 // The study subcommands of the CLI (docs/studies.md):
 //   whipple plan STUDY.yaml [--db FILE] [--jobs N] [--threads-per-job M]
-//   whipple run STUDY.yaml [--db FILE] [--jobs N] [--threads-per-job M] [--new]
+//   whipple run STUDY.yaml [--db FILE] [--jobs N] [--threads-per-job M] [--new] [--converge]
 //   whipple run STUDY.yaml --executor slurm [--partition P] [--account A] [--time-limit T]
 //               [--max-concurrent N] [--sbatch-arg=OPT]... [--runs-dir DIR]
+//   whipple converge [--db FILE] [--series ID]... [--jobs N] [--threads-per-job M]
 //   whipple status [--db FILE] [--study NAME]
 //   whipple cancel [--db FILE] [--study NAME]
-//   whipple query [--db FILE] series|runs|limits [--where COND]... [--format table|csv|json]
+//   whipple query [--db FILE] series|runs|limits|checks [--where COND]... [--format table|csv|json]
 //   whipple query [--db FILE] --sql "SELECT ..."
 #include <iosfwd>
 
@@ -20,6 +21,7 @@ namespace whipple::study {
 
 void register_plan(CLI::App& app);
 void register_run(CLI::App& app);
+void register_converge(CLI::App& app);
 void register_status(CLI::App& app);
 void register_cancel(CLI::App& app);
 void register_query(CLI::App& app);

@@ -511,6 +511,29 @@ std::string sha256_hex(std::string_view data) {
   return std::string(out, 64);
 }
 
+namespace {
+// max_attempts and run_time_limit of a `study:` mapping.
+RunLimits read_run_limits(const Ctx& c, const YAML::Node& st) {
+  RunLimits l;
+  if (st["max_attempts"]) l.max_attempts = static_cast<int>(integer(c, st["max_attempts"], "max_attempts", 1, 100));
+  if (st["run_time_limit"])
+    l.run_time_limit_s = positive_quantity(c, st["run_time_limit"], units::kinds::time, "run_time_limit");
+  return l;
+}
+}  // namespace
+
+RunLimits stored_run_limits(const std::string& text, const std::string& file) {
+  Ctx c{file, "."};
+  try {
+    const YAML::Node root = YAML::Load(text);
+    if (!root.IsMap() || !root["study"] || !root["study"].IsMap())
+      c.fail(root, "expected a `study:` document (a mapping with the key `study`)");
+    return read_run_limits(c, root["study"]);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(file, e.mark.line + 1, e.mark.column + 1, "YAML syntax: " + e.msg);
+  }
+}
+
 StudySpec parse_study(const std::string& text, const std::string& file, const std::string& base_dir) {
   Ctx c{file, base_dir};
   YAML::Node root;
@@ -535,9 +558,9 @@ StudySpec parse_study(const std::string& text, const std::string& file, const st
   if (st["description"]) spec.description = scalar(c, st["description"], "a description");
   if (st["resolution"]) spec.resolution = resolution(c, st["resolution"]);
   if (st["sp_counts_as_failure"]) spec.sp_is_failure = boolean(c, st["sp_counts_as_failure"], "sp_counts_as_failure");
-  if (st["max_attempts"]) spec.max_attempts = static_cast<int>(integer(c, st["max_attempts"], "max_attempts", 1, 100));
-  if (st["run_time_limit"])
-    spec.run_time_limit_s = positive_quantity(c, st["run_time_limit"], units::kinds::time, "run_time_limit");
+  const RunLimits limits = read_run_limits(c, st);
+  spec.max_attempts = limits.max_attempts;
+  spec.run_time_limit_s = limits.run_time_limit_s;
 
   // The scenario template, relative to the study file; the paper's by default.
   std::string scenario_text;

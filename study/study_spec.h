@@ -90,6 +90,14 @@ struct StudySpec {
 
 // Reads and validates a study file. Throws InputError.
 StudySpec load_study(const std::string& path);
+
+// How the runs of a study are retried and limited, read again from the study
+// text a store keeps (`whipple converge` runs without the study file).
+struct RunLimits {
+  int max_attempts = 3;
+  double run_time_limit_s = 0;  // 0: none
+};
+RunLimits stored_run_limits(const std::string& text, const std::string& file);
 // The same from text already read (tests); base_dir resolves `scenario`.
 StudySpec parse_study(const std::string& text, const std::string& file, const std::string& base_dir);
 

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "study/input_error.h"
+#include "study/planner.h"
 #include "study/study_spec.h"
 #include "support/files.h"
 
@@ -157,6 +158,33 @@ TEST(StudySpec, OverridesMapEachVariableToItsScenarioKeyInSI) {
   // Debris only: no wall thickness is passed.
   const StudySpec d = t.parse_template("threat_with_and_without_wall.yaml");
   for (const auto& o : run_overrides(d.series[0], 3000.0)) EXPECT_NE(o.rfind("wall.thickness", 0), 0u) << o;
+}
+
+// `whipple converge` reruns a stored series from its record alone: the
+// record gives back the series' run command, and only the preset changes.
+TEST(StudySpec, StoredInputsGiveTheSameRunCommandWithOnlyThePresetChanged) {
+  Tree t;
+  const StudySpec s = t.parse(edit(3, "  scenario: scen.yaml\n  set: {sensor.bin_width: 1 mm}\n  max_attempts: 5\n"
+                                      "  run_time_limit: 7200 s") +
+                              "      set: {time.end: 8 us}\n");
+  const SeriesSpec& series = s.series.at(0);
+  const StoredInputs in = stored_inputs(to_record(s, series, 0));
+  EXPECT_EQ(in.scenario, s.scenario);
+  EXPECT_EQ(run_overrides(in.spec, 3250.0), run_overrides(series, 3250.0));
+  // Both extra pairs, study-wide then the series', come back.
+  ASSERT_EQ(in.spec.extra_set.size(), 2u);
+  EXPECT_EQ(in.spec.extra_set[0].first, "sensor.bin_width");
+  EXPECT_EQ(in.spec.extra_set[1].first, "time.end");
+  StoredInputs finer = in;
+  finer.spec.resolution = "fine";
+  std::vector<std::string> want = run_overrides(series, 3250.0);
+  for (auto& o : want)
+    if (o == "resolution=default") o = "resolution=fine";
+  EXPECT_EQ(run_overrides(finer.spec, 3250.0), want);
+  // The retries and time limit come back from the stored study text.
+  const RunLimits l = stored_run_limits(s.text, s.file);
+  EXPECT_EQ(l.max_attempts, 5);
+  EXPECT_DOUBLE_EQ(l.run_time_limit_s, 7200.0);
 }
 
 TEST(StudySpec, HashIgnoresCommentsButSeesAChangedValue) {
