@@ -52,15 +52,19 @@ Separating which_separate(const Separation& e, const Separation& i) {
   return Separating::Neither;
 }
 
-std::string separating_text(Separating s, const std::string& e_name, const std::string& i_name) {
-  switch (s) {
-    case Separating::Both: return "both";
-    case Separating::EOnly: return e_name + " only";
-    case Separating::IOnly: return i_name + " only";
-    case Separating::Neither: return "neither";
+std::string separating_text(const Separation& e, const Separation& i, const std::string& e_name,
+                            const std::string& i_name) {
+  std::string t;
+  switch (which_separate(e, i)) {
+    case Separating::Both: t = "both"; break;
+    case Separating::EOnly: t = e_name + " only"; break;
+    case Separating::IOnly: t = i_name + " only"; break;
+    case Separating::Neither: t = "neither"; break;
     case Separating::Unknown: return "";
   }
-  return "";
+  if (!i.value) t += " (no " + i_name + ")";
+  if (!e.value) t += " (no " + e_name + ")";
+  return t;
 }
 
 std::optional<std::string> finer_resolution(const std::string& resolution) {

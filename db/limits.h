@@ -48,9 +48,11 @@ Separation separate_runs(const SeriesRecord& s, const std::vector<RunRecord>& ru
 // has a value (a side has no run yet, or no run recorded the metric).
 enum class Separating { Both, EOnly, IOnly, Neither, Unknown };
 Separating which_separate(const Separation& e, const Separation& i);
-// "both", "E only", "I only", "neither" with the metrics' names as given;
-// "" when unknown.
-std::string separating_text(Separating s, const std::string& e_name, const std::string& i_name);
+// "both", "E only", "I only", "neither" with the metrics' names as given,
+// and "(no I)" where only one metric has a value (older results have no
+// Î_max); "" when neither has one.
+std::string separating_text(const Separation& e, const Separation& i, const std::string& e_name,
+                            const std::string& i_name);
 
 // --- the resolution check of a series ---------------------------------------
 // The next finer resolution preset: coarse → default → fine; none after fine.

@@ -1,6 +1,8 @@
 #include "reports/report.h"
 #include "reports/vtu_frames.h"
 
+#include "db/limits.h"
+
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
@@ -82,6 +84,20 @@ Axis axis_of(const std::string& variable) {
 }
 constexpr double kE = 1e-6;  // J/m² -> MJ/m²
 
+// How charts and tables show a limit metric.
+struct MetricInfo {
+  const char* chart;      // the chart's name
+  const char* gp;         // gnuplot's enhanced-text symbol
+  const char* text;       // in tables
+  const char* quantity;   // the run's metric
+  const char* gp_unit;
+  const char* unit;
+  double scale;           // SI -> display unit
+  db::Separation SeriesSummary::*member;
+};
+const MetricInfo kEMaxB{"emax_b", "Ê_{max,b}", "Ê_max,b", "Ê_max", "MJ/m^2", "MJ/m²", 1e-6, &SeriesSummary::e_max_b};
+const MetricInfo kIMaxB{"imax_b", "Î_{max,b}", "Î_max,b", "Î_max", "kN s/m^2", "kN s/m²", 1e-3, &SeriesSummary::i_max_b};
+
 std::string label_of(const db::SeriesRecord& s) {
   std::string l = "S";
   l += std::to_string(s.ordinal);
@@ -146,34 +162,40 @@ Chart chart_emax(const fs::path& dir, const SeriesSummary& s) {
   for (const auto& r : s.runs) {
     if (!r.e_max) continue;
     d << num(r.value * a.scale, "%.10g") << " " << num(*r.e_max * kE, "%.10g") << " "
-      << (is_failure(s.rec, r.outcome) ? 1 : 0) << " " << r.outcome << " " << r.id << "\n";
+      << (db::counts_as_failure(s.rec, r.outcome) ? 1 : 0) << " " << r.outcome << " " << r.id << "\n";
   }
   std::ostringstream b;
   b << "set xlabel \"" << a.label << " (" << a.unit << ")\"\n"
     << "set ylabel \"Ê_{max} (MJ/m^2)\"\nset offsets graph 0.05, graph 0.05, graph 0.1, graph 0.1\n";
-  if (s.e_max_b) b << "EB = " << num(*s.e_max_b * kE, "%.10g") << "\n";
+  if (s.e_max_b.value) b << "EB = " << num(*s.e_max_b.value * kE, "%.10g") << "\n";
   b << "plot '" << c.name << ".dat' using 1:($3==1?$2:1/0) with points pt 2 ps 1.6 lw 2 lc rgb '#c00000'"
     << " title 'perforated', \\\n     '' using 1:($3==0?$2:1/0) with points pt 6 ps 1.6 lw 2"
     << " lc rgb '#0050c0' title 'not perforated'";
-  if (s.e_max_b) b << ", \\\n     EB with lines dt 2 lw 2 lc rgb 'black' title sprintf('Ê_{max,b} = %.4g MJ/m^2', EB)";
+  if (s.e_max_b.value) b << ", \\\n     EB with lines dt 2 lw 2 lc rgb 'black' title sprintf('Ê_{max,b} = %.4g MJ/m^2', EB)";
   b << "\n";
   render(dir, c, d.str(), b.str());
   return c;
 }
 
-// Figure 6: Ê_max,b of each series with its uncertainty.
-Chart chart_emax_b(const fs::path& dir, const std::vector<const SeriesSummary*>& ss) {
-  Chart c{"emax_b", "Ê_{max,b} of each series",
-          "Ê_max,b of each series with its uncertainty (half the gap between the bracketing Ê_max)."};
+// Figure 6 (Ê_max,b) and its Î_max,b twin: the metric of each series that
+// has one, with its uncertainty; the .dat marks an overlapping series.
+std::optional<Chart> chart_metric_b(const fs::path& dir, const std::vector<SeriesSummary>& ss, const MetricInfo& m) {
+  Chart c{m.chart, std::string(m.gp) + " of each series",
+          std::string(m.text) + " of each series with its uncertainty (half the gap between the bracketing " +
+              m.quantity + " values)."};
   std::ostringstream d;
-  d << "# index E_max_b[MJ/m^2] uncertainty[MJ/m^2] series wall_type\n";
+  d << "# index value[" << m.gp_unit << "] uncertainty[" << m.gp_unit << "] series wall_type overlap(1|0)\n";
   int i = 0;
-  for (const auto* s : ss)
-    d << i++ << " " << num(*s->e_max_b * kE, "%.10g") << " " << num(*s->e_max_b_uncertainty * kE, "%.10g")
-      << " " << label_of(s->rec) << " " << s->rec.wall_type << "\n";
+  for (const auto& s : ss) {
+    const db::Separation& x = s.*m.member;
+    if (!x.value) continue;
+    d << i++ << " " << num(*x.value * m.scale, "%.10g") << " " << num(*x.half_gap * m.scale, "%.10g") << " "
+      << label_of(s.rec) << " " << s.rec.wall_type << " " << (x.overlap ? 1 : 0) << "\n";
+  }
+  if (i == 0) return std::nullopt;
   std::ostringstream b;
-  b << "set xlabel 'series'\nset ylabel \"Ê_{max,b} (MJ/m^2)\"\nset xrange [-0.5:" << i - 0.5 << "]\n"
-    << "set yrange [0:*]\nset key off\n"
+  b << "set xlabel 'series'\nset ylabel \"" << m.gp << " (" << m.gp_unit << ")\"\nset xrange [-0.5:" << i - 0.5
+    << "]\nset yrange [0:*]\nset key off\n"
     << "plot '" << c.name << ".dat' using 1:2:3:xticlabels(4) with yerrorbars pt 7 ps 1.3 lw 2 lc rgb '#0050c0'\n";
   render(dir, c, d.str(), b.str());
   return c;
@@ -397,28 +419,19 @@ std::string answer_text(const DesignAnswer& a) {
 
 }  // namespace
 
-bool is_failure(const db::SeriesRecord& s, const std::string& outcome) {
-  return outcome == "P" || (outcome == "SP" && s.sp_is_failure);
-}
-
-SeriesSummary summarise(const db::SeriesRecord& s, const std::vector<db::RunRecord>& runs) {
+SeriesSummary summarise(const db::SeriesRecord& s, const std::vector<db::RunRecord>& runs,
+                        const std::vector<db::RunRecord>& checks) {
   SeriesSummary out;
   out.rec = s;
   for (const auto& r : runs)
     if (r.state == "completed") out.runs.push_back(r);
   std::sort(out.runs.begin(), out.runs.end(), [](const auto& a, const auto& b) { return a.value < b.value; });
-  for (const auto& r : out.runs) {
-    if (!r.e_max || r.outcome.empty()) continue;
-    auto& slot = is_failure(s, r.outcome) ? out.min_fail_run : out.max_safe_run;
-    const bool better = !slot || (is_failure(s, r.outcome) ? *r.e_max < *slot->e_max : *r.e_max > *slot->e_max);
-    if (better) slot = r;
-  }
-  if (out.min_fail_run && out.max_safe_run) {
-    const double f = *out.min_fail_run->e_max, sf = *out.max_safe_run->e_max;
-    out.e_max_b = 0.5 * (f + sf);
-    out.e_max_b_uncertainty = 0.5 * std::abs(f - sf);
-    out.overlap = f < sf;
-  }
+  out.e_max_b = db::separate_runs(s, out.runs, db::Metric::EMax);
+  out.i_max_b = db::separate_runs(s, out.runs, db::Metric::IMax);
+  if (out.e_max_b.min_fail_at) out.min_fail_run = out.runs[*out.e_max_b.min_fail_at];
+  if (out.e_max_b.max_safe_at) out.max_safe_run = out.runs[*out.e_max_b.max_safe_at];
+  out.checks = checks;
+  out.check = db::derive_check(s, runs, checks);
   return out;
 }
 
@@ -534,15 +547,155 @@ Profile read_profile(const std::string& result_path) {
 
 namespace {
 
+const char* kChecksIntro =
+    "`whipple converge` reruns the two runs that bracket a converged threshold (its largest safe and its "
+    "smallest failing value) at the next finer resolution preset. The check holds when both verdicts are "
+    "unchanged; Ê_max,b and Î_max,b are the rule over the finer pair against the rule over the pair at the "
+    "series' own preset.";
+
 struct Built {
   std::vector<Chart> charts;
 };
+
+// --- tables -------------------------------------------------------------------
+
+struct TextTable {
+  std::vector<std::string> head;
+  std::vector<std::vector<std::string>> rows;
+};
+
+std::string md_table(const TextTable& t) {
+  std::ostringstream o;
+  auto line = [&](const std::vector<std::string>& cells) {
+    o << "|";
+    for (const auto& c : cells) o << " " << md_escape(c) << " |";
+    o << "\n";
+  };
+  line(t.head);
+  o << "|";
+  for (std::size_t k = 0; k < t.head.size(); ++k) o << "---|";
+  o << "\n";
+  for (const auto& r : t.rows) line(r);
+  return o.str();
+}
+
+std::string html_table(const TextTable& t) {
+  std::ostringstream o;
+  o << "<table><tr>";
+  for (const auto& c : t.head) o << "<th>" << html_escape(c) << "</th>";
+  o << "</tr>\n";
+  for (const auto& r : t.rows) {
+    o << "<tr>";
+    for (const auto& c : r) o << "<td>" << html_escape(c) << "</td>";
+    o << "</tr>\n";
+  }
+  o << "</table>\n";
+  return o.str();
+}
+
+std::string percent(const std::optional<double>& x) {
+  return x ? num(*x * 100, "%+.2g") + " %" : std::string("—");
+}
+
+std::string metric_cell(const SeriesSummary& s, const MetricInfo& m) {
+  const db::Separation& x = s.*m.member;
+  if (!x.value) return "—";
+  std::string t = num(*x.value * m.scale) + " ± " + num(*x.half_gap * m.scale, "%.3g");
+  if (x.overlap) t += std::string(" (OVERLAP: ") + m.quantity + " does not separate P from NP)";
+  return t;
+}
+
+std::string separates_cell(const SeriesSummary& s) {
+  const std::string t = db::separating_text(s.e_max_b, s.i_max_b, "Ê_max", "Î_max");
+  return t.empty() ? "—" : t;
+}
+
+std::string check_cell(const db::ResolutionCheck& c) {
+  using db::CheckState;
+  switch (c.state) {
+    case CheckState::NotApplicable:
+    case CheckState::NotChecked: return "not checked for resolution";
+    case CheckState::AtFinest: return "not checked for resolution (already at fine)";
+    case CheckState::Incomplete: return "check at " + c.resolution + " incomplete";
+    case CheckState::Failed: return "check at " + c.resolution + " failed: " + c.message;
+    case CheckState::Held:
+    case CheckState::Changed:
+      return std::string(c.state == CheckState::Held ? "held" : "verdicts CHANGED") + " at " + c.resolution +
+             ": Ê_max,b " + percent(c.e_change) + ", Î_max,b " + percent(c.i_change);
+  }
+  return "";
+}
+
+std::string threshold_cell(const db::SeriesRecord& r) {
+  const Axis a = axis_of(r.variable);
+  if (!r.threshold) return "—";
+  return num(*r.threshold * a.scale) + " ± " + num(r.threshold_uncertainty.value_or(0) * a.scale, "%.3g") + " " + a.unit;
+}
+
+TextTable series_table(const std::vector<SeriesSummary>& ss) {
+  TextTable t{{"series", "key", "wall", "variable", "state", "threshold", "Ê_max,b (MJ/m²)", "Î_max,b (kN s/m²)",
+               "separates", "resolution check", "completed runs"},
+              {}};
+  for (const auto& s : ss)
+    t.rows.push_back({label_of(s.rec), s.rec.key, s.rec.wall_type, s.rec.variable, s.rec.state, threshold_cell(s.rec),
+                      metric_cell(s, kEMaxB), metric_cell(s, kIMaxB), separates_cell(s), check_cell(s.check),
+                      std::to_string(s.runs.size())});
+  return t;
+}
+
+// "3.45 km/s: NP → NP": a bracketing value, its verdict at the series' preset and at the finer one.
+std::string verdict_cell(const db::SeriesRecord& rec, const std::optional<double>& value,
+                         const std::optional<db::RunRecord>& at, const std::optional<db::RunRecord>& finer) {
+  const Axis a = axis_of(rec.variable);
+  auto outcome = [](const std::optional<db::RunRecord>& r) {
+    return r && r->state == "completed" ? r->outcome : std::string("…");
+  };
+  return num(*value * a.scale) + " " + a.unit + ": " + outcome(at) + " → " + outcome(finer);
+}
+
+std::string moved_cell(const db::Separation& from, const db::Separation& to, const std::optional<double>& change,
+                       const MetricInfo& m) {
+  auto v = [&](const db::Separation& x) { return x.value ? num(*x.value * m.scale, "%.4g") : std::string("—"); };
+  return v(from) + " → " + v(to) + " " + m.unit + " (" + percent(change) + ")";
+}
+
+bool has_check(const SeriesSummary& s) {
+  using db::CheckState;
+  return s.check.state != CheckState::NotApplicable && s.check.state != CheckState::NotChecked &&
+         s.check.state != CheckState::AtFinest;
+}
+
+// One row per series with check runs; the others named below it.
+TextTable checks_table(const std::vector<SeriesSummary>& ss) {
+  TextTable t{{"series", "preset → finer", "largest safe value", "smallest failing value", "verdicts",
+               "Ê_max,b: the pair at its preset → the finer pair", "Î_max,b: the same"},
+              {}};
+  for (const auto& s : ss) {
+    if (!has_check(s)) continue;
+    const db::ResolutionCheck& c = s.check;
+    t.rows.push_back({label_of(s.rec), s.rec.resolution + " → " + c.resolution,
+                      verdict_cell(s.rec, c.safe_value, c.safe, c.safe_check),
+                      verdict_cell(s.rec, c.fail_value, c.fail, c.fail_check), db::to_string(c.state),
+                      moved_cell(c.e_coarse, c.e_fine, c.e_change, kEMaxB),
+                      moved_cell(c.i_coarse, c.i_fine, c.i_change, kIMaxB)});
+  }
+  return t;
+}
+
+std::string unchecked_text(const std::vector<SeriesSummary>& ss) {
+  std::string names;
+  for (const auto& s : ss)
+    if (!has_check(s) && s.rec.kind == "threshold") names += (names.empty() ? "" : ", ") + label_of(s.rec);
+  return names.empty() ? "" : "Not checked for resolution: " + names + ".";
+}
 
 std::string series_csv(const std::vector<SeriesSummary>& ss) {
   std::ostringstream o;
   o << "series,key,kind,wall_type,variable,wall_thickness_m,projectile_mass_kg_per_m,shield_thickness_m,"
        "velocity_m_per_s,resolution,state,threshold,threshold_uncertainty,e_max_b_J_per_m2,"
-       "e_max_b_uncertainty_J_per_m2,e_max_overlap,completed_runs\n";
+       "e_max_b_uncertainty_J_per_m2,e_max_overlap,completed_runs,i_max_b_N_s_per_m2,"
+       "i_max_b_uncertainty_N_s_per_m2,i_max_overlap,separates,check_state,check_resolution,"
+       "e_max_b_check_J_per_m2,i_max_b_check_N_s_per_m2,e_max_b_check_change,i_max_b_check_change\n";
   for (const auto& s : ss) {
     const auto& r = s.rec;
     o << label_of(r) << "," << csv_field(r.key) << "," << r.kind << "," << csv_field(r.wall_type) << ","
@@ -550,23 +703,36 @@ std::string series_csv(const std::vector<SeriesSummary>& ss) {
       << opt_num(r.projectile_mass_kg_per_m, 1, "%.10g") << "," << opt_num(r.shield_thickness_m, 1, "%.10g")
       << "," << opt_num(r.velocity_m_per_s, 1, "%.10g") << "," << csv_field(r.resolution) << "," << r.state
       << "," << opt_num(r.threshold, 1, "%.10g") << "," << opt_num(r.threshold_uncertainty, 1, "%.10g") << ","
-      << opt_num(s.e_max_b, 1, "%.10g") << "," << opt_num(s.e_max_b_uncertainty, 1, "%.10g") << ","
-      << (s.overlap ? 1 : 0) << "," << s.runs.size() << "\n";
+      << opt_num(s.e_max_b.value, 1, "%.10g") << "," << opt_num(s.e_max_b.half_gap, 1, "%.10g") << ","
+      << (s.e_max_b.overlap ? 1 : 0) << "," << s.runs.size() << "," << opt_num(s.i_max_b.value, 1, "%.10g") << ","
+      << opt_num(s.i_max_b.half_gap, 1, "%.10g") << "," << (s.i_max_b.overlap ? 1 : 0) << ","
+      << csv_field(separates_cell(s)) << "," << csv_field(db::to_string(s.check.state)) << ","
+      << s.check.resolution << "," << opt_num(s.check.e_fine.value, 1, "%.10g") << ","
+      << opt_num(s.check.i_fine.value, 1, "%.10g") << "," << opt_num(s.check.e_change, 1, "%.6g") << ","
+      << opt_num(s.check.i_change, 1, "%.6g") << "\n";
   }
   return o.str();
 }
 
+void run_row(std::ostream& o, const SeriesSummary& s, const db::RunRecord& r) {
+  o << label_of(s.rec) << "," << r.id << "," << r.seq << "," << s.rec.variable << "," << num(r.value, "%.10g") << ","
+    << r.state << "," << r.outcome << "," << opt_num(r.e_max, 1, "%.10g") << "," << opt_num(r.e_max_x, 1, "%.10g")
+    << "," << r.started_at << "," << r.ended_at << "," << opt_num(r.wall_seconds, 1, "%.6g") << ","
+    << csv_field(r.code_version) << "," << csv_field(r.result_path) << "," << csv_field(r.solver_settings) << ","
+    << opt_num(r.i_max, 1, "%.10g") << "," << opt_num(r.i_max_x, 1, "%.10g") << "," << csv_field(r.end_reason)
+    << "," << r.check_resolution << "\n";
+}
+
+// The series' own runs, then their check runs (check_resolution set).
 std::string runs_csv(const std::vector<SeriesSummary>& ss, const std::vector<std::vector<db::RunRecord>>& all) {
   std::ostringstream o;
   o << "series,run_id,seq,variable,value,state,outcome,e_max_J_per_m2,e_max_x_m,started_at,ended_at,"
-       "wall_seconds,code_version,result_path,solver_settings\n";
+       "wall_seconds,code_version,result_path,solver_settings,i_max_N_s_per_m2,i_max_x_m,end_reason,"
+       "check_resolution\n";
   for (std::size_t i = 0; i < ss.size(); ++i)
-    for (const auto& r : all[i])
-      o << label_of(ss[i].rec) << "," << r.id << "," << r.seq << "," << ss[i].rec.variable << ","
-        << num(r.value, "%.10g") << "," << r.state << "," << r.outcome << "," << opt_num(r.e_max, 1, "%.10g")
-        << "," << opt_num(r.e_max_x, 1, "%.10g") << "," << r.started_at << "," << r.ended_at << ","
-        << opt_num(r.wall_seconds, 1, "%.6g") << "," << csv_field(r.code_version) << ","
-        << csv_field(r.result_path) << "," << csv_field(r.solver_settings) << "\n";
+    for (const auto& r : all[i]) run_row(o, ss[i], r);
+  for (const auto& s : ss)
+    for (const auto& r : s.checks) run_row(o, s, r);
   return o.str();
 }
 
@@ -675,7 +841,7 @@ void write_report(const ReportOptions& opt) {
   std::vector<std::vector<db::RunRecord>> all;
   for (const auto& rec : store->series_of_study(study->id)) {
     all.push_back(store->runs_of_series(rec.id));
-    ss.push_back(summarise(rec, all.back()));
+    ss.push_back(summarise(rec, all.back(), store->runs_of_series(rec.id, db::RunKind::Check)));
   }
   std::sort(ss.begin(), ss.end(), [](const auto& a, const auto& b) { return a.rec.ordinal < b.rec.ordinal; });
   {
@@ -699,14 +865,13 @@ void write_report(const ReportOptions& opt) {
     for (const auto& s : ss)
       if (std::any_of(s.runs.begin(), s.runs.end(), [](const auto& r) { return r.e_max.has_value(); }))
         charts.push_back(chart_emax(tmp, s));
-    std::vector<const SeriesSummary*> with_b;
-    for (const auto& s : ss)
-      if (s.e_max_b) with_b.push_back(&s);
-    if (!with_b.empty()) charts.push_back(chart_emax_b(tmp, with_b));
+    for (const MetricInfo* m : {&kEMaxB, &kIMaxB})
+      if (auto c = chart_metric_b(tmp, ss, *m)) charts.push_back(*c);
     std::map<std::string, std::vector<std::array<double, 3>>> fig7, vlim;
-    for (const auto* s : with_b)
-      if (s->rec.wall_type != "none" && s->rec.wall_thickness_m)
-        fig7[s->rec.wall_type].push_back({*s->rec.wall_thickness_m * 1e3, *s->e_max_b * kE, *s->e_max_b_uncertainty * kE});
+    for (const auto& s : ss)
+      if (s.e_max_b.value && s.rec.wall_type != "none" && s.rec.wall_thickness_m)
+        fig7[s.rec.wall_type].push_back(
+            {*s.rec.wall_thickness_m * 1e3, *s.e_max_b.value * kE, *s.e_max_b.half_gap * kE});
     for (const auto& s : ss)
       if (s.rec.variable == "velocity" && s.rec.threshold && s.rec.wall_thickness_m && s.rec.wall_type != "none")
         vlim[s.rec.wall_type].push_back(
@@ -738,20 +903,14 @@ void write_report(const ReportOptions& opt) {
     // --- Markdown ---
     std::ostringstream md;
     md << "# Ballistic-limit report: " << study->name << "\n\n";
-    md << "## Series\n\n| series | key | wall | variable | state | threshold | Ê_max,b (MJ/m²) | completed runs |\n"
-       << "|---|---|---|---|---|---|---|---|\n";
-    for (const auto& s : ss) {
-      const Axis a = axis_of(s.rec.variable);
-      std::string thr = s.rec.threshold ? num(*s.rec.threshold * a.scale) + " ± " +
-                                              num(s.rec.threshold_uncertainty.value_or(0) * a.scale, "%.3g") + " " + a.unit
-                                        : "—";
-      std::string eb = s.e_max_b ? num(*s.e_max_b * kE) + " ± " + num(*s.e_max_b_uncertainty * kE, "%.3g") +
-                                       (s.overlap ? " (OVERLAP: Ê_max does not separate P from NP)" : "")
-                                 : "—";
-      md << "| " << label_of(s.rec) << " | " << md_escape(s.rec.key) << " | " << s.rec.wall_type << " | "
-         << s.rec.variable << " | " << s.rec.state << " | " << thr << " | " << eb << " | " << s.runs.size() << " |\n";
-    }
-    md << "\nTables: [series.csv](series.csv), [runs.csv](runs.csv)\n\n## Design answer\n\n";
+    const TextTable series = series_table(ss), checks = checks_table(ss);
+    const std::string unchecked = unchecked_text(ss);
+    md << "## Series\n\n" << md_table(series);
+    md << "\nTables: [series.csv](series.csv), [runs.csv](runs.csv)\n\n## Resolution checks\n\n"
+       << kChecksIntro << "\n\n";
+    if (!checks.rows.empty()) md << md_table(checks) << "\n";
+    if (!unchecked.empty()) md << unchecked << "\n";
+    md << "\n## Design answer\n\n";
     if (!opt.threat) {
       md << "No threat given (`--threat velocity=...,mass=...,shield=...`).\n";
     } else {
@@ -778,23 +937,11 @@ void write_report(const ReportOptions& opt) {
       << "padding:1em}table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:3px 8px;text-align:left}"
       << "img{max-width:100%}pre{white-space:pre-wrap}</style></head><body>\n<h1>Ballistic-limit report: "
       << html_escape(study->name) << "</h1>\n<p><a href=\"report.md\">report.md</a> · <a href=\"series.csv\">"
-      << "series.csv</a> · <a href=\"runs.csv\">runs.csv</a></p>\n<h2>Series</h2>\n<table><tr><th>series</th>"
-      << "<th>key</th><th>wall</th><th>variable</th><th>state</th><th>threshold</th><th>Ê<sub>max,b</sub> "
-      << "(MJ/m²)</th><th>completed runs</th></tr>\n";
-    for (const auto& s : ss) {
-      const Axis a = axis_of(s.rec.variable);
-      h << "<tr><td>" << label_of(s.rec) << "</td><td>" << html_escape(s.rec.key) << "</td><td>"
-        << html_escape(s.rec.wall_type) << "</td><td>" << s.rec.variable << "</td><td>" << s.rec.state << "</td><td>"
-        << (s.rec.threshold ? num(*s.rec.threshold * a.scale) + " ± " +
-                                  num(s.rec.threshold_uncertainty.value_or(0) * a.scale, "%.3g") + " " + a.unit
-                            : "—")
-        << "</td><td>"
-        << (s.e_max_b ? num(*s.e_max_b * kE) + " ± " + num(*s.e_max_b_uncertainty * kE, "%.3g") +
-                            (s.overlap ? " <b>OVERLAP</b>" : "")
-                      : "—")
-        << "</td><td>" << s.runs.size() << "</td></tr>\n";
-    }
-    h << "</table>\n<h2>Design answer</h2>\n";
+      << "series.csv</a> · <a href=\"runs.csv\">runs.csv</a></p>\n<h2>Series</h2>\n" << html_table(series)
+      << "<h2>Resolution checks</h2>\n<p>" << html_escape(kChecksIntro) << "</p>\n";
+    if (!checks.rows.empty()) h << html_table(checks);
+    if (!unchecked.empty()) h << "<p>" << html_escape(unchecked) << "</p>\n";
+    h << "<h2>Design answer</h2>\n";
     if (!opt.threat) {
       h << "<p>No threat given (<code>--threat velocity=...,mass=...,shield=...</code>).</p>\n";
     } else {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "db/limits.h"
 #include "db/store.h"
 
 namespace whipple::reports {
@@ -36,18 +37,21 @@ struct ReportOptions {
 };
 
 // --- the numbers of a series, derived from its runs -------------------------
-// Ê_max,b: the midpoint between the smallest Ê_max of the failing runs and the
-// largest Ê_max of the safe runs; half the gap is its uncertainty (the paper's
-// section 4, Figure 6). Failing: P, and SP when the series counts SP as failure.
+// Ê_max,b and Î_max,b by the separation rule of db/limits.h (the midpoint
+// between the smallest value of the failing runs and the largest of the safe
+// runs, half the gap its uncertainty, overlap where the metric does not
+// separate them; the paper's section 4, Figure 6). Failing: P, and SP when
+// the series counts SP as failure.
 struct SeriesSummary {
   db::SeriesRecord rec;
-  std::vector<db::RunRecord> runs;          // completed runs with an outcome
-  std::optional<double> e_max_b, e_max_b_uncertainty;
-  bool overlap = false;
+  std::vector<db::RunRecord> runs;          // completed runs, by value
+  db::Separation e_max_b, i_max_b;
   std::optional<db::RunRecord> min_fail_run, max_safe_run;  // the runs that define Ê_max,b
+  std::vector<db::RunRecord> checks;        // its resolution check runs
+  db::ResolutionCheck check;
 };
-bool is_failure(const db::SeriesRecord& s, const std::string& outcome);
-SeriesSummary summarise(const db::SeriesRecord& s, const std::vector<db::RunRecord>& runs);
+SeriesSummary summarise(const db::SeriesRecord& s, const std::vector<db::RunRecord>& runs,
+                        const std::vector<db::RunRecord>& checks = {});
 
 // --- the design answer -----------------------------------------------------
 struct DesignAnswer {

@@ -329,7 +329,7 @@ StatusRow status_row(const db::SeriesRecord& s, const std::vector<db::RunRecord>
   apply_progress(derived, p);
   const db::ResolutionCheck check = db::derive_check(derived, runs, checks);
   StatusRow row{{s.key, p.state, bracket, counts, threshold, emaxb, metric_text(p.i_max_b, 1e-3),
-                 db::separating_text(db::which_separate(p.e_max_b, p.i_max_b), "E_max", "I_max"), check_text(check)},
+                 db::separating_text(p.e_max_b, p.i_max_b, "E_max", "I_max"), check_text(check)},
                 ""};
   std::vector<std::string> notes;
   if (p.e_max_b.overlap) notes.push_back("OVERLAP: E_max does not separate P from NP here");

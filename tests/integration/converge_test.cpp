@@ -4,7 +4,7 @@
 // and Î_max by 1.05 per preset finer than coarse), a series at fine is left
 // unchecked, the check runs never enter the series' search, a converge killed
 // with SIGKILL resumes without rerunning a finished check, bad input changes
-// nothing.
+// nothing, and the report lists the checks.
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -64,6 +64,26 @@ const RunRecord* at(const std::vector<RunRecord>& runs, double v) {
 std::string replaced(std::string text, const std::string& from, const std::string& to) {
   const auto p = text.find(from);
   return p == std::string::npos ? text : text.replace(p, from.size(), to);
+}
+
+// One cell of series.csv (no quoted commas in the fixture's columns used here).
+std::string csv_cell(const fs::path& csv, const std::string& label, const std::string& column) {
+  std::ifstream f(csv);
+  std::string line;
+  std::getline(f, line);
+  std::vector<std::string> head;
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) head.push_back(c);
+  const auto col = std::find(head.begin(), head.end(), column) - head.begin();
+  while (std::getline(f, line)) {
+    if (line.rfind(label + ",", 0) != 0) continue;
+    // The key column is quoted (it has spaces but no commas): split plainly.
+    std::vector<std::string> cells;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+    return static_cast<std::size_t>(col) < cells.size() ? cells[col] : "";
+  }
+  return "";
 }
 
 }  // namespace
@@ -140,6 +160,36 @@ TEST(Converge, RerunsExactlyTheBracketingPairAtTheNextPresetAndLeavesTheSearchAl
   const auto q = run_whipple(s.dir, {"query", "checks", "--db", s.db(), "--format", "csv"});
   ASSERT_EQ(q.status, 0) << q.err;
   EXPECT_EQ(std::count(q.out.begin(), q.out.end(), '\n'), 1 + 4) << q.out;
+}
+
+TEST(Converge, ReportListsEachCheckAndTheSeriesWithoutOne) {
+  Scratch s("report");
+  run_study(s);
+  ASSERT_EQ(run_whipple(s.dir, {"converge", "--db", s.db(), "--executor", "fake", "--quiet"}, {kGain}).status, 0);
+  const fs::path out = s.dir / "rep";
+  const auto r = run_whipple(s.dir, {"report", "--db", s.db(), "--out", out.string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string md = slurp(out / "report.md");
+  // S0 is series a (ordinal 0): held, both metrics +5 %.
+  EXPECT_NE(md.find("held at default: Ê_max,b +5 %, Î_max,b +5 %"), std::string::npos) << md;
+  EXPECT_NE(md.find("| S0 | coarse → default | 3.5 km/s: NP → NP | 4 km/s: P → P | held |"), std::string::npos) << md;
+  // S1 (t): the safe verdict at 16 mm changed; no finer Ê_max,b (no safe run left).
+  EXPECT_NE(md.find("| S1 | default → fine | 16 mm: NP → P | 8 mm: P → P | changed |"), std::string::npos) << md;
+  EXPECT_NE(md.find("verdicts CHANGED at fine: Ê_max,b —, Î_max,b —"), std::string::npos) << md;
+  EXPECT_NE(md.find("Not checked for resolution: S2."), std::string::npos) << md;
+  EXPECT_NE(md.find("not checked for resolution (already at fine)"), std::string::npos) << md;
+  // series.csv: S0's finer Ê_max,b is 1.05 × the coarse pair's midpoint.
+  const double coarse = 0.5 * (FakeLaw::e_max(3500, 0.010, 1.4e-3) + FakeLaw::e_max(4000, 0.010, 1.4e-3));
+  EXPECT_NEAR(std::stod(csv_cell(out / "series.csv", "S0", "e_max_b_check_J_per_m2")), 1.05 * coarse, 1e-3);
+  EXPECT_NEAR(std::stod(csv_cell(out / "series.csv", "S0", "e_max_b_check_change")), 0.05, 1e-6);
+  EXPECT_EQ(csv_cell(out / "series.csv", "S1", "check_state"), "changed");
+  // The Î_max,b chart beside the Ê_max,b one: a row per series (all three converged).
+  for (const char* ext : {".png", ".svg", ".gp", ".dat"}) EXPECT_TRUE(fs::exists(out / (std::string("imax_b") + ext)));
+  const std::string dat = slurp(out / "imax_b.dat");
+  EXPECT_EQ(std::count(dat.begin(), dat.end(), '\n') - 1, 3) << dat;
+  // runs.csv: the 11 series runs and the 4 check runs.
+  const std::string runs = slurp(out / "runs.csv");
+  EXPECT_EQ(std::count(runs.begin(), runs.end(), '\n'), 1 + 11 + 4);
 }
 
 TEST(Converge, KilledWithSigkillResumesWithoutRerunningAFinishedCheck) {

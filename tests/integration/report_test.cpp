@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -47,6 +48,7 @@ struct FixtureRun {
   const char* outcome;
   double e_max;
   bool profile;
+  std::optional<double> i_max = std::nullopt;  // N s/m²; absent as in older results
 };
 struct FixtureSeries {
   const char* key;
@@ -57,12 +59,15 @@ struct FixtureSeries {
 };
 
 // Velocity searches at m = 0.011 kg/m (0.11 g/cm), shield 1.4 mm.
-// S1: bracket between 3500 (NP, 0.70 MJ/m²) and 3750 (P, 0.76) -> Ê_max,b 0.73 ± 0.03.
+// S1: bracket between 3500 (NP, 0.70 MJ/m²) and 3750 (P, 0.76) -> Ê_max,b 0.73 ± 0.03;
+//     its Î_max: smallest failing 470 N s/m² (3750) below the largest safe 480
+//     (3500) -> Î_max,b 0.475 ± 0.005 kN s/m², OVERLAP: Ê separates, Î does not.
 // S2: between 5000 (NP, 0.80) and 5500 (P, 0.84)                -> 0.82 ± 0.02.
 // S3: between 3000 (NP, 0.40) and 3500 (P, 0.50), wall 2-A      -> 0.45 ± 0.05.
 const std::vector<FixtureSeries> kSeries = {
     {"wall1-2mm", "1", 2e-3, 3625, 125,
-     {{3000, "NP", 0.50e6, false}, {3500, "NP", 0.70e6, true}, {3750, "P", 0.76e6, true}, {4000, "P", 0.90e6, false}}},
+     {{3000, "NP", 0.50e6, false, 400.0}, {3500, "NP", 0.70e6, true, 480.0}, {3750, "P", 0.76e6, true, 470.0},
+      {4000, "P", 0.90e6, false, 520.0}}},
     {"wall1-4mm", "1", 4e-3, 5250, 250, {{4000, "NP", 0.60e6, false}, {5000, "NP", 0.80e6, false}, {5500, "P", 0.84e6, false}}},
     {"wall2A-3mm", "2-A", 3e-3, 3250, 250, {{3000, "NP", 0.40e6, false}, {3500, "P", 0.50e6, false}}},
 };
@@ -115,6 +120,7 @@ void build_fixture(const fs::path& dir, const std::string& db) {
       end.outcome = fr.outcome;
       end.e_max = fr.e_max;
       end.e_max_x = 0;
+      end.i_max = fr.i_max;
       end.wall_seconds = 1;
       end.code_version = "0.1.0 (test)";
       end.ended_at = "2026-01-01T00:01:00Z";
@@ -197,7 +203,7 @@ TEST_F(Report, WritesEveryChartWithValidImagesDataRowsAndLinks) {
     EXPECT_TRUE(fs::exists(out / target)) << "broken link " << target;
     ++links;
   }
-  EXPECT_GE(links, 3 + 7 * 4);  // md + 2 CSV, and png/svg/gp/dat per chart
+  EXPECT_GE(links, 3 + 8 * 4);  // md + 2 CSV, and png/svg/gp/dat per chart (imax_b among them)
 
   // Ê_max,b is the midpoint of the bracketing Ê_max values, half the gap its uncertainty.
   const std::string md = slurp(out / "report.md");
@@ -205,6 +211,14 @@ TEST_F(Report, WritesEveryChartWithValidImagesDataRowsAndLinks) {
   EXPECT_NE(md.find("| 0.82 ± 0.02 |"), std::string::npos);
   EXPECT_NE(md.find("| 0.45 ± 0.05 |"), std::string::npos);
   EXPECT_NE(html.find("0.73 ± 0.03"), std::string::npos);
+  // Î_max,b beside it, with its overlap and which metric separates; S2 has no
+  // Î_max (an older result): no Î_max,b, and the separation says so.
+  EXPECT_NE(md.find("| 0.475 ± 0.005 (OVERLAP: Î_max does not separate P from NP) | Ê_max only |"),
+            std::string::npos) << md;
+  EXPECT_NE(md.find("| 0.82 ± 0.02 | — | Ê_max only (no Î_max) |"), std::string::npos) << md;
+  // No check runs in the fixture: every series is marked, none is listed as checked.
+  EXPECT_NE(md.find("Not checked for resolution: S1, S2, S3."), std::string::npos) << md;
+  EXPECT_EQ(data_rows(out / "imax_b.dat"), 1);  // only S1 has an Î_max,b
   std::ifstream csv(out / "series.csv");
   std::string line;
   std::getline(csv, line);

@@ -27,7 +27,7 @@ Driven drive(const SearchSettings& s, Oracle fails, double (*e_max)(double) = nu
     if (d.last.state != SearchState::Searching) break;
     EXPECT_FALSE(d.last.next.empty());
     for (double v : d.last.next)
-      d.runs.push_back({v, fails(v), e_max ? std::optional<double>(e_max(v)) : std::nullopt});
+      d.runs.push_back({v, fails(v), e_max ? std::optional<double>(e_max(v)) : std::nullopt, std::nullopt});
   }
   return d;
 }
@@ -70,7 +70,7 @@ TEST(ThresholdSearch, FirstProposalIsBothEndsSoTheyCanRunTogether) {
   EXPECT_EQ(st.next[0], 2000);
   EXPECT_EQ(st.next[1], 4000);
   // One end done: only the other is asked for.
-  const SearchStatus st2 = derive_search(s, {{4000, true, std::nullopt}});
+  const SearchStatus st2 = derive_search(s, {{4000, true, std::nullopt, std::nullopt}});
   ASSERT_EQ(st2.next.size(), 1u);
   EXPECT_EQ(st2.next[0], 2000);
 }
@@ -173,8 +173,8 @@ TEST(ThresholdSearch, EachMetricHasItsOwnMidpointHalfGapAndOverlap) {
 
 TEST(ThresholdSearch, InconsistentOutcomesAreReported) {
   SearchSettings s{2000, 4000, 2000, 4000, 50, FailureSide::Above};
-  const SearchStatus st = derive_search(s, {{2000, false, {}}, {4000, true, {}}, {3000, true, {}},
-                                            {3500, false, {}}});
+  const SearchStatus st = derive_search(s, {{2000, false, {}, {}}, {4000, true, {}, {}}, {3000, true, {}, {}},
+                                            {3500, false, {}, {}}});
   EXPECT_EQ(st.state, SearchState::Inconsistent);
   EXPECT_FALSE(st.message.empty());
 }
@@ -182,10 +182,10 @@ TEST(ThresholdSearch, InconsistentOutcomesAreReported) {
 TEST(ThresholdSearch, SweepRunsEachValueOnce) {
   const std::vector<double> values = {3000, 4000, 5000};
   EXPECT_EQ(derive_sweep(values, {}).next.size(), 3u);
-  const SearchStatus st = derive_sweep(values, {{4000, false, 1.0}});
+  const SearchStatus st = derive_sweep(values, {{4000, false, 1.0, {}}});
   ASSERT_EQ(st.next.size(), 2u);
   EXPECT_EQ(st.next[0], 3000);
   EXPECT_EQ(st.next[1], 5000);
-  EXPECT_EQ(derive_sweep(values, {{3000, false, {}}, {4000, false, {}}, {5000, false, {}}}).state,
+  EXPECT_EQ(derive_sweep(values, {{3000, false, {}, {}}, {4000, false, {}, {}}, {5000, false, {}, {}}}).state,
             SearchState::Converged);
 }
