@@ -13,8 +13,10 @@ DbLock::DbLock(const std::string& db_path, const std::string& study) : path_(db_
     const auto [pid, holder] = read_holder(path_);
     ::close(fd_);
     fd_ = -1;
-    throw StudyBusyError("another `whipple run` (pid " + (pid > 0 ? std::to_string(pid) : std::string("?")) +
-                         ") is running a study in " + db_path + "; wait for it or stop it first");
+    throw StudyBusyError("another `whipple run` or `whipple converge` (pid " +
+                         (pid > 0 ? std::to_string(pid) : std::string("?")) + ") is writing " + db_path +
+                         (holder.empty() ? std::string() : " (study " + holder + ")") +
+                         "; wait for it or stop it first");
   }
   write_holder(study);
 }
