@@ -242,10 +242,31 @@ std::optional<Chart> chart_profile(const fs::path& dir, const SeriesSummary& s) 
   const Axis a = axis_of(s.rec.variable);
   Chart c{"profile_" + label_of(s.rec), "Ê(x) along the wall, series " + label_of(s.rec),
           "Fluence Ê(x) along the wall for the runs of series " + label_of(s.rec) +
-              " that define its Ê_max,b bracket."};
+              " that define its Ê_max,b bracket, averaged over the sensor's averaging width (the curve whose "
+              "maximum is Ê_max) where the runs record it."};
+  // Zoom to the loaded span: where any profile exceeds 2 % of the largest.
+  double peak = 0, lo = 0, hi = 0;
+  for (const auto& p : ps)
+    for (double e : p.prof.e_J_per_m2) peak = std::max(peak, e);
+  bool any = false;
+  for (const auto& p : ps)
+    for (std::size_t k = 0; k < p.prof.x_m.size(); ++k)
+      if (p.prof.e_J_per_m2[k] > 0.02 * peak) {
+        lo = any ? std::min(lo, p.prof.x_m[k]) : p.prof.x_m[k];
+        hi = any ? std::max(hi, p.prof.x_m[k]) : p.prof.x_m[k];
+        any = true;
+      }
+  const double width = ps[0].prof.averaging_width_m;
   std::ostringstream d, b;
-  d << "# x[mm] E[MJ/m^2]; one block per run\n";
-  b << "set xlabel 'x along the wall (mm)'\nset ylabel \"Ê (MJ/m^2)\"\nplot ";
+  d << "# x[mm] E[MJ/m^2]" << (width > 0 ? " averaged over " + num(width * 1e3, "%.4g") + " mm" : "")
+    << "; one block per run\n";
+  b << "set xlabel 'x along the wall (mm)'\nset ylabel \"Ê (MJ/m^2)"
+    << (width > 0 ? ", averaged over " + num(width * 1e3, "%.4g") + " mm" : "") << "\"\n";
+  if (any && hi > lo) {
+    const double pad = 0.1 * (hi - lo) + 1e-3;
+    b << "set xrange [" << num((lo - pad) * 1e3, "%.4g") << ":" << num((hi + pad) * 1e3, "%.4g") << "]\n";
+  }
+  b << "plot ";
   for (std::size_t i = 0; i < ps.size(); ++i) {
     if (i > 0) d << "\n\n";
     d << "# run " << ps[i].run->id << " " << ps[i].run->outcome << " at " << num(ps[i].run->value * a.scale) << " "
@@ -533,7 +554,10 @@ Profile read_profile(const std::string& result_path) {
     const YAML::Node root = YAML::LoadFile(result_path);
     const YAML::Node fp = root["fluence_profile"];
     if (!fp || !fp["x_m"] || !fp["E_J_per_m2"]) return p;
-    const YAML::Node x = fp["x_m"], e = fp["E_J_per_m2"];
+    const YAML::Node x = fp["x_m"];
+    const bool averaged = fp["E_averaged_J_per_m2"] && fp["averaging_width_m"];
+    const YAML::Node e = averaged ? fp["E_averaged_J_per_m2"] : fp["E_J_per_m2"];
+    if (averaged) p.averaging_width_m = fp["averaging_width_m"].as<double>();
     if (!x.IsSequence() || !e.IsSequence() || x.size() != e.size()) return p;
     for (std::size_t i = 0; i < x.size(); ++i) {
       p.x_m.push_back(x[i].as<double>());

@@ -75,8 +75,11 @@ void write_report(const ReportOptions& opt);
 
 // Fluence profile of a run's result.json: x (m) and Ê (J/m²); empty if the
 // file is absent or has none.
+// A run's Ê(x): the profile averaged over the sensor's averaging width when
+// result.json has it (the curve whose maximum is Ê_max), else the bins.
 struct Profile {
   std::vector<double> x_m, e_J_per_m2;
+  double averaging_width_m = 0;  // 0: the bins themselves
 };
 Profile read_profile(const std::string& result_path);
 
