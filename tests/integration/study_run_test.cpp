@@ -148,18 +148,42 @@ TEST(StudyRun, SigkillAtRandomMomentsThenResumeGivesTheUninterruptedResult) {
   // Runs of 0.1 s, two at a time: the study needs over 2 s of runs, more
   // than six kills of at most 0.3 s each, so every kill lands mid-study.
   const std::vector<std::string> env = {"WHIPPLE_FAKE_SECONDS=0.1"};
-  std::uniform_int_distribution<int> ms(20, 300);
+  // After a run is marked running in the store (however slowly the binary
+  // starts), a kill 0-150 ms later lands while runs are in flight.
+  std::uniform_int_distribution<int> ms(0, 150);
+  auto wait_for_a_running_run = [&](pid_t pid) {
+    for (int i = 0; i < 4000; ++i) {  // at most 20 s
+      if (fs::exists(s.db())) {
+        try {
+          Store st = Store::open(s.db(), OpenMode::ReadOnly);
+          if (num(st.query("SELECT count(*) FROM runs WHERE state = 'running'").rows[0][0]) > 0) return true;
+        } catch (const std::exception&) {
+          // The store is being created or migrated: look again.
+        }
+      }
+      int status = 0;
+      if (waitpid(pid, &status, WNOHANG) == pid) return false;  // the study ended first
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return false;
+  };
   std::map<std::int64_t, std::string> finished;  // run id → ended_at, once completed
   int kills = 0, left_running = 0;
   for (int round = 0; round < 30; ++round) {
     const pid_t pid = spawn({"run", kStudy, "--db", s.db(), "--jobs", "2", "--executor", "fake", "--quiet"},
                             s.dir / "o", s.dir / "e", env);
-    const bool kill_it = kills < 6;
-    if (kill_it) {
+    bool kill_it = kills < 6;
+    int status = 0;
+    if (kill_it && wait_for_a_running_run(pid)) {
       std::this_thread::sleep_for(std::chrono::milliseconds(ms(rng)));
       kill(pid, SIGKILL);
+      status = wait_status(pid);
+    } else if (kill_it) {
+      ADD_FAILURE() << "no run was marked running within 20 s (or the study ended first): " << slurp(s.dir / "e");
+      break;
+    } else {
+      status = wait_status(pid);
     }
-    const int status = wait_status(pid);
     if (status == -SIGKILL) ++kills;
     if (fs::exists(s.db())) {
       // A finished run is never recomputed: its end time never changes.
