@@ -85,7 +85,12 @@ void RunEndMonitor::decide(const Sample& s) {
 }
 
 void RunEndMonitor::on_step(const Simulation& sim) {
-  if (sim.time() < next_ || !reason_.empty()) return;
+  if (!reason_.empty()) return;
+  if (sim.time() >= sim.settings().end_time * (1 - 1e-12)) {  // the verdict never settled
+    reason_ = "hard_limit";
+    return;
+  }
+  if (sim.time() < next_) return;
   next_ = sim.time() + settings_.check_interval;
   observe(measure(sim));
 }
@@ -99,7 +104,7 @@ void RunEndMonitor::observe(const Sample& s) {
 void RunEndMonitor::write_json(output::JsonWriter& w) const {
   w.key("run_end");
   w.begin_object();
-  w.field("reason", reason_.empty() ? std::string("hard_limit") : reason_);
+  w.field("reason", reason_.empty() ? std::string("not_ended") : reason_);
   w.field("check_interval_s", settings_.check_interval);
   w.field("zone_half_width_m", settings_.zone_half_width);
   w.field("settle_fraction", settings_.settle_fraction);

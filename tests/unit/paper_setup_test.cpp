@@ -523,6 +523,14 @@ TEST(PaperCli, ResultCarriesTheWallKeys) {
                           "\"bin_width_m\": 0.001", "\"flux_history\"", "\"power_W_per_m\"", "\"paper\"",
                           "\"projectile_side_m\": 0.0019873929405579394"})
     EXPECT_NE(json.find(key), std::string::npos) << key;
+  EXPECT_NE(json.find("\"end_reason\": \"end_time\""), std::string::npos);  // a fixed end
+  // An auto end whose verdict has not settled by the hard limit says so.
+  ASSERT_EQ(run_whipple("simulate " + kWallYaml + " --set resolution=coarse --set time.limit=0.5us --threads 1 "
+                        "--quiet --out " + out.string(), err), 0) << err;
+  const std::string limited = slurp(out / "result.json");
+  EXPECT_NE(limited.find("\"end_reason\": \"hard_limit\""), std::string::npos);
+  EXPECT_NE(limited.find("\"run_end\""), std::string::npos);
+  EXPECT_NE(limited.find("\"time_step_history\""), std::string::npos);
   // Debris only: no wall, so no outcome.
   ASSERT_EQ(run_whipple("simulate " + kWallYaml + " --set resolution=coarse --set wall.type=none --set time.end=0.5us "
                         "--threads 1 --quiet --out " + out.string(), err), 0) << err;
