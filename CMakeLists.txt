@@ -25,7 +25,7 @@ if(WHIPPLE_NATIVE)
   add_compile_options(-march=native)
 endif()
 if(WHIPPLE_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -11,6 +11,8 @@
 #include <sstream>
 #include <string>
 
+#include "support/files.h"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -163,9 +165,15 @@ TEST_F(BadScenario, OtherChecks) {
 
 TEST_F(BadScenario, MissingFileAndBadCommandLine) {
   const fs::path out = dir_ / "out";
+  // stderr is kept: a run that does not exit 2 (a crash, a sanitizer's
+  // report) shows what it printed.
   auto status = [&](const std::string& args) {
-    const int raw = std::system((std::string(WHIPPLE_BINARY) + " " + args + " 2> /dev/null").c_str());
-    return WEXITSTATUS(raw);
+    const fs::path err = dir_ / "stderr.txt";
+    const int raw = std::system((std::string(WHIPPLE_BINARY) + " " + args + " 2> " + err.string()).c_str());
+    const int code = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    if (code != 2)
+      ADD_FAILURE() << "whipple " << args << " exited " << code << ":\n" << whipple::test_support::slurp(err);
+    return code;
   };
   EXPECT_EQ(status("simulate " + (dir_ / "none.yaml").string() + " --out " + out.string()), 2);
   std::ofstream(dir_ / "ok.yaml") << kGood;
