@@ -178,7 +178,7 @@ PaperSetup build_paper_setup(const PaperParams& p) {
       }
     }
     // Same-named layers of the bands form one continuum; the plies of the
-    // laminate meet through the contact rule (SPEC.md "Interfaces") except
+    // laminate meet through the contact rule (docs/assumptions.md "Contact and failed material") except
     // where the layup bonds them (the hybrid's plate, unless wall.bond=contact).
     for (const auto& l : p.wall.layers) s.bonded.emplace_back(l.name, l.name);
     if (p.bonded)

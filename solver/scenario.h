@@ -34,7 +34,7 @@ struct ScenarioSpec {
   std::vector<Material> materials;
   std::vector<BodySpec> bodies;
   double spacing = 0;       // Δx, m
-  double h_over_dx = 1.2;   // h / Δx (SPEC.md: a documented parameter)
+  double h_over_dx = 1.2;   // h / Δx (docs/assumptions.md: a documented parameter)
   // Pairs of layers (by global layer index) or bodies that form one continuum.
   std::vector<std::pair<std::string, std::string>> bonded;  // by layer or body name
   SimulationSettings settings;

@@ -1,7 +1,7 @@
 #pragma once
 // The "improved SPH" of section 2.5, steps 5-6: new particle generation and
-// particle merger against numerical fracture (SPEC.md "Particle generation
-// and merger"; docs/adaptivity.md gives the method and its choices).
+// particle merger against numerical fracture (docs/adaptivity.md gives the
+// method and its choices).
 //
 // Every `interval` steps:
 //  1. elements whose material has fractured (a vertex with kFailed or

@@ -8,7 +8,7 @@ namespace whipple::solver {
 double homologous_temperature(const JohnsonCookStrengthParams& p, double temperature);
 
 // Yield stress σ_y(ε̄p, ε̇̄, T), eq. (13). The rate term uses ε̇* = ε̇/ε̇0
-// floored at 1 (SPEC.md), so quasi-static loading never softens the material.
+// floored at 1 (docs/assumptions.md), so quasi-static loading never softens the material.
 double johnson_cook_yield(const JohnsonCookStrengthParams& p, double plastic_strain,
                           double strain_rate, double temperature);
 

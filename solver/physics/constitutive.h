@@ -17,7 +17,7 @@ struct StressRates {
 
 // Pressure and sound speed from the Mie-Grüneisen EOS, eqs. (20)-(22), and the
 // temperature T = T_room + e / C_p. Failed or melted particles keep compression
-// only: P ≥ 0 (SPEC.md).
+// only: P ≥ 0 (docs/assumptions.md).
 void update_eos(ParticleSet& ps, const Model& model);
 
 // Rates of the stored stress: the Jaumann rate of eq. (8) with the

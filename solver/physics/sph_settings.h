@@ -14,7 +14,7 @@ struct ViscositySettings {
 // Which contact groups (a body, or one ply of a laminate) form one continuum.
 // Pairs of one continuum exchange the full stress; every other pair follows
 // the contact rule of Figure 2 (positive pressure only, only while
-// approaching), SPEC.md "Interfaces".
+// approaching), docs/assumptions.md "Contact and failed material".
 struct InteractionTable {
   int groups = 0;
   std::vector<std::uint8_t> bonded;  // groups × groups, 1 = same continuum

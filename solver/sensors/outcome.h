@@ -1,6 +1,5 @@
 #pragma once
-// Perforation outcome of a rear wall in the NASA convention (SPEC.md "What the
-// rear wall feels"; docs/walls.md "Outcome"):
+// Perforation outcome of a rear wall in the NASA convention (docs/walls.md "Outcome"):
 //   P  — perforated: material leaves the rear face through a hole;
 //   SP — detached spall: rear-face material leaves, but there is no hole;
 //   NP — neither.
@@ -18,7 +17,7 @@
 //     intact particle lies within occupancy_factor × its spacing; a hole is a
 //     4-connected path of open cells from above the wall to below it. Failed
 //     or absent material is open, so this is the "through-thickness path of
-//     failed material" of SPEC.md, and a bulge that is still intact blocks it.
+//     failed material" of docs/walls.md, and a bulge that is still intact blocks it.
 //  4. Ejecta: detached wall particles and non-wall particles inside the wall's
 //     span, more than exit_distance below the rear face, moving away from it
 //     faster than ejecta_speed.

@@ -1,4 +1,4 @@
-# Rear wall Type 1: Gr/Ep [0/90]s cross-ply (SPEC.md "Rear-wall types"; the
+# Rear wall Type 1: Gr/Ep [0/90]s cross-ply (docs/walls.md "Rear-wall types"; the
 # paper's Figure 3 is missing, so this layup is an assumption).
 #
 # A layup is data: `whipple simulate templates/paper/wall.yaml --set wall.type=NAME`
@@ -10,7 +10,7 @@
 #              `ply_angle` 0 (fibres along x) or 90 (fibres along z) for plies.
 #   bonded:    pairs of layers that form one continuum; every other pair of
 #              layers meets through the contact rule (positive pressure only,
-#              only while approaching, SPEC.md "Interfaces").
+#              only while approaching, docs/assumptions.md "Contact and failed material").
 layup:
   type: "1"
   description: Gr/Ep [0/90]s, plies of H_r/4

@@ -1,5 +1,5 @@
 # Rear wall Type 2-A: Gr/Ep [0/90]s of 3/4 H_r on top, aluminium plate of 1/4 H_r behind it
-# (SPEC.md "Rear-wall types"; an assumption, the paper's Figure 3 is missing).
+# (docs/walls.md "Rear-wall types"; an assumption, the paper's Figure 3 is missing).
 # The aluminium plate is bonded to the ply it touches; `--set wall.bond=contact`
 # makes that interface a contact one for sensitivity studies. Format: type1.yaml.
 layup:

@@ -1,5 +1,5 @@
 # Rear wall Type 3-B: aluminium plate of 1/2 H_r on top, Gr/Ep [0/90]s of 1/2 H_r behind it
-# (SPEC.md "Rear-wall types"; an assumption, the paper's Figure 3 is missing).
+# (docs/walls.md "Rear-wall types"; an assumption, the paper's Figure 3 is missing).
 # The aluminium plate is bonded to the ply it touches; `--set wall.bond=contact`
 # makes that interface a contact one for sensitivity studies. Format: type1.yaml.
 layup:

@@ -1,5 +1,5 @@
-// Particle generation and merger (section 2.5, steps 5-6; SPEC.md "Particle
-// generation and merger"): every single generation and merger conserves mass,
+// Particle generation and merger (section 2.5, steps 5-6; docs/adaptivity.md):
+// every single generation and merger conserves mass,
 // momentum and total energy; the mesh stays conforming; fractured material
 // gets no new particles; the cap holds; bad parameters name themselves.
 #include <gtest/gtest.h>

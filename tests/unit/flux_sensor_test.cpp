@@ -1,4 +1,4 @@
-// The debris flux sensor (SPEC.md "What the rear wall feels"): a synthetic
+// The debris flux sensor (docs/walls.md "Debris flux sensor"): a synthetic
 // stream of particles of known mass and speed must give the exact fluence
 // Ê = Σ ½ m′|u|² / (w · 1 m) per bin; crossings away from the wall and wall
 // particles add nothing; the flux history holds the same energy.

@@ -1,5 +1,5 @@
-// The paper's configuration (Figure 1, section 3.1; SPEC.md "Frame and
-// geometry", "Rear-wall types"): projectile side from its mass, standoff,
+// The paper's configuration (Figure 1, section 3.1; docs/walls.md "The
+// configuration", "Rear-wall types"): projectile side from its mass, standoff,
 // layer thicknesses of the five wall types, masses ρ·area per body, bonded
 // pairs, bad layups, and the sleeping wall being an exact shortcut; the
 // `paper:` document, the layup templates, bad input and the CLI.
@@ -40,7 +40,7 @@ Material gr_ep() {  // Table 2 data the geometry needs (ρ0); strength is not ex
   return m;
 }
 
-// The layups of SPEC.md "Rear-wall types", written out by hand.
+// The layups of docs/walls.md "Rear-wall types", written out by hand.
 WallLayup spec_layup(const std::string& type) {
   WallLayup l;
   l.type = type;
@@ -154,7 +154,7 @@ TEST(PaperSetup, GeometryOfFigure1) {
 }
 
 TEST(PaperSetup, LayerThicknessesAndMassesOfEachType) {
-  // SPEC.md: Type 1 = plies of H_r/4; 2-A/2-B = laminate 3/4 H_r + plate
+  // docs/walls.md: Type 1 = plies of H_r/4; 2-A/2-B = laminate 3/4 H_r + plate
   // 1/4 H_r (plate behind / on top); 3-A/3-B the same with a plate of H_r/2.
   const double Hr = 16e-3, Wr = 0.4;
   const std::map<std::string, std::vector<std::pair<std::string, double>>> expected = {
@@ -555,7 +555,7 @@ int template_line_of(const std::string& text) {
 
 TEST(PaperInput, AdaptivityKeysReachTheSettings) {
   const auto defaults = paper_input();
-  EXPECT_TRUE(defaults.adaptivity);  // on by default for the paper configuration (issue text, SPEC.md)
+  EXPECT_TRUE(defaults.adaptivity);  // on by default for the paper configuration (docs/adaptivity.md)
   EXPECT_EQ(defaults.adaptivity_settings.interval, 10);  // section 2.5, step 5: every 10 steps
   const auto in = paper_input({"adaptivity.interval=20", "adaptivity.generation_stretch=2.5",
                                "adaptivity.merge_distance=0.2", "adaptivity.max_particles=50000",

@@ -91,7 +91,7 @@ TEST(StudySpec, Table3CaseATemplate) {
   EXPECT_DOUBLE_EQ(a.search.lo, 2000);            // Table 3: 2.0 - 4.0 km/s
   EXPECT_DOUBLE_EQ(a.search.hi, 4000);
   EXPECT_EQ(a.search.failure_side, FailureSide::Above);
-  EXPECT_FALSE(s.sp_is_failure);                  // SPEC: SP does not count by default
+  EXPECT_FALSE(s.sp_is_failure);                  // SP does not count by default (docs/studies.md)
 }
 
 TEST(StudySpec, Table3CasesBAndCTemplates) {

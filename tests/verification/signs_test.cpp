@@ -1,4 +1,4 @@
-// The signs of the SPH operators (SPEC.md): a compressed block's density
+// The signs of the SPH operators (docs/assumptions.md): a compressed block's density
 // rises, a pressurised block pushes outwards, a sheared block's stress rotates
 // with the material (the Jaumann terms of eq. 8).
 #include <gtest/gtest.h>

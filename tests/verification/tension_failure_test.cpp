@@ -1,6 +1,6 @@
 // A plate pulled apart in uniaxial strain (periodic in x, gripped top and
 // bottom) must fail when the Johnson-Cook damage of eqs. (15)-(16) reaches 1,
-// and a failed particle must carry no tension afterwards (SPEC.md).
+// and a failed particle must carry no tension afterwards (docs/assumptions.md).
 //
 // Reference: the same homogeneous deformation integrated as an ODE here,
 // independently of the SPH operators: ρ = ρ0 L0/L, ṡ_yy = 4/3 G ε̇, the
