@@ -82,7 +82,7 @@ struct PaperParams {
   // (62 µs at 4 km/s and 16 mm: the debris' arrival plus a wall response).
   double end_time = 0;
   double end_limit = 0;
-  double limit_factor = 3.0;
+  double limit_factor = 6.0;
   double arrival_factor = 1.5;
   double wall_time_per_thickness = 1.5e-3;  // s per metre of H_r: 24 µs for 16 mm
   RunEndSettings run_end;

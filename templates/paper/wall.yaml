@@ -27,7 +27,7 @@ paper:
   time:
     end: auto                      # auto: until the verdict is settled (docs/walls.md "End time"); or a fixed time
     limit: auto                    # hard limit of an auto end; auto: limit_factor × t_ref
-    limit_factor: 3
+    limit_factor: 6
     arrival_factor: 1.5            # t_ref = arrival_factor × (standoff + H_d) / V + wall_time × H_r
     wall_time: 1.5 us/mm           # per mm of wall thickness
     settle_fraction: 0.5           # zone kinetic energy below this × its peak ...

@@ -141,10 +141,10 @@ TEST(PaperSetup, GeometryOfFigure1) {
   EXPECT_NEAR(s.sensor.x1 - s.sensor.x0, 0.400, tol);
   EXPECT_DOUBLE_EQ(s.sensor.bin_width, 1e-3);
   // Reference time: 1.5 × (100 + 1.4) mm / 4 km/s + 1.5 µs/mm × 16 mm =
-  // 38.025 + 24 µs; the auto end's hard limit is three times it.
+  // 38.025 + 24 µs; the auto end's hard limit is six times it.
   EXPECT_NEAR(s.reference_time, 62.025e-6, 1e-12);
   EXPECT_TRUE(s.auto_end);
-  EXPECT_NEAR(s.end_time, 3 * 62.025e-6, 1e-12);
+  EXPECT_NEAR(s.end_time, 6 * 62.025e-6, 1e-12);
   EXPECT_NEAR(s.scenario.settings.end_time, s.end_time, 1e-15);
   // A fixed end replaces both.
   p.end_time = 50e-6;
