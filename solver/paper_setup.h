@@ -89,7 +89,7 @@ struct PaperParams {
 
   double sensor_bin = 1e-3;           // m
   FluxDeposit sensor_deposit = FluxDeposit::Kernel;
-  double sensor_averaging = 8e-3;     // m; the window of Ê_max and Î_max (docs/walls.md)
+  double sensor_averaging = 40e-3;    // m; the window of Ê_max and Î_max (docs/walls.md)
   double history_bin = 0.25e-6;       // s
   double sensor_offset = -1;          // m above the top face; < 0: h_debris + h_wall
   double courant = 0.3;               // ω of eq. (23)

@@ -331,8 +331,6 @@ PaperInput read_paper_input(const YamlDocument& doc, const YAML::Node& main) {
     if (s.has("averaging_width")) {
       p.sensor_averaging = s.quantity("averaging_width", k::length);
       if (p.sensor_averaging < 0) s.fail(s.get("averaging_width"), "`averaging_width` must not be negative");
-      if (p.sensor_averaging > p.wall_width)
-        s.fail(s.get("averaging_width"), "`averaging_width` must not exceed the wall's width");
     }
     if (s.has("offset") && !is_auto(s.get("offset"))) {
       p.sensor_offset = s.quantity("offset", k::length);

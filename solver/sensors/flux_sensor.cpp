@@ -109,13 +109,14 @@ DebrisFluxSensor::DebrisFluxSensor(const FluxSensorSettings& settings) : setting
     throw std::invalid_argument("flux sensor: bin width must be positive and at most the span");
   if (!(settings.history_bin > 0))
     throw std::invalid_argument("flux sensor: history bin must be positive");
-  if (!(settings.averaging_width >= 0) || settings.averaging_width > span)
-    throw std::invalid_argument("flux sensor: averaging width must lie between 0 and the span");
+  if (!(settings.averaging_width >= 0))
+    throw std::invalid_argument("flux sensor: averaging width must not be negative");
   // Whole bins over the span; the width is adjusted by < half a bin so Ê is an
   // exact energy per area of its own bin.
   const int n = std::max(1, static_cast<int>(std::lround(span / settings.bin_width)));
   bin_w_ = span / n;
-  window_ = std::clamp(static_cast<int>(std::lround(settings.averaging_width / bin_w_)), 1, n);
+  // A window wider than the line is the whole line.
+  window_ = static_cast<int>(std::clamp(std::round(settings.averaging_width / bin_w_), 1.0, static_cast<double>(n)));
   fluence_.assign(n, 0.0);
   impulse_.assign(n, 0.0);
 }

@@ -45,7 +45,7 @@ struct FluxSensorSettings {
   double bin_width = 1e-3;       // m (default 1 mm, the paper's bin)
   double history_bin = 0.25e-6;  // s, width of the flux-history bins
   FluxDeposit deposit = FluxDeposit::Kernel;
-  double averaging_width = 0;    // m; Ê_max, Î_max over this window (≤ bin: one bin)
+  double averaging_width = 0;    // m; Ê_max, Î_max over this window (≤ bin: one bin; ≥ span: all)
 };
 
 // The cumulative weight of the cubic B-spline projected on a line,

@@ -31,9 +31,9 @@ void FluxSummary::write_json(output::JsonWriter& w) const {
   w.field("e_max_bin_J_per_m2", s.e_max(1));
   w.field("i_max_bin_N_s_per_m2", s.i_max(1));
   // The maxima over a ladder of windows, for resolution studies: the same
-  // run read at 1, 2, 4, 8 and 16 mm (whole bins).
+  // run read at 1 to 64 mm (whole bins).
   std::vector<double> widths, e_by, i_by;
-  for (double width : {1e-3, 2e-3, 4e-3, 8e-3, 16e-3}) {
+  for (double width : {1e-3, 2e-3, 4e-3, 8e-3, 16e-3, 24e-3, 32e-3, 40e-3, 48e-3, 64e-3}) {
     const int bins = std::max(1, static_cast<int>(std::lround(width / s.bin_width())));
     if (bins > s.bin_count()) break;
     widths.push_back(bins * s.bin_width());

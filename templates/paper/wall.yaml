@@ -44,7 +44,7 @@ paper:
   sensor:
     bin_width: 1 mm                # Ê bins along the top face
     deposit: kernel                # kernel: each crossing spread by its own kernel; particle: one bin
-    averaging_width: 8 mm          # Ê_max and Î_max: maxima of the profiles averaged over this width
+    averaging_width: 40 mm         # Ê_max and Î_max: maxima of the profiles averaged over this width (docs/walls.md)
     history_bin: 0.25 us           # flux-history bins
     offset: auto                   # line height above the top face; auto: h_debris + h_wall
   outcome:                         # thresholds of the P / SP / NP classifier

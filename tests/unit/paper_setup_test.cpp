@@ -613,7 +613,7 @@ TEST(PaperCli, BadAdaptivityExitsTwoAndWritesNothing) {
 TEST(PaperInput, EndAndSensorKeysReachTheSettings) {
   const auto d = paper_input();
   EXPECT_EQ(d.params.sensor_deposit, FluxDeposit::Kernel);  // the SPH estimate of the fluence
-  EXPECT_DOUBLE_EQ(d.params.sensor_averaging, 8e-3);
+  EXPECT_DOUBLE_EQ(d.params.sensor_averaging, 40e-3);  // the narrowest window that converged (docs/walls.md)
   EXPECT_DOUBLE_EQ(d.params.run_end.settle_fraction, 0.5);
   EXPECT_DOUBLE_EQ(d.params.run_end.quiet_time, 10e-6);
   EXPECT_TRUE(d.params.run_end.stop_on_perforation);
