@@ -43,10 +43,13 @@ struct SeriesProgress {
 SeriesProgress derive_progress(const db::SeriesRecord& series, const std::vector<db::RunRecord>& runs);
 void apply_progress(db::SeriesRecord& r, const SeriesProgress& p);
 
-// Estimated seconds of one run per resolution preset, on one core.
+// Estimated seconds of one run per resolution preset, on one core. Coarse:
+// the measured Type 1, 16 mm shots with the auto end (149-224 CPU s,
+// docs/walls.md); default and fine scaled from it by the debris-only runs'
+// cost ratios (8.5x and 12x per halving of the spacing).
 struct CostModel {
   std::map<std::string, double> seconds_per_run = {
-      {"coarse", 120.0}, {"default", 900.0}, {"fine", 7200.0}};
+      {"coarse", 180.0}, {"default", 1500.0}, {"fine", 18000.0}};
   std::map<std::string, int> measured_runs;  // how many stored runs each figure came from
 };
 // Updates the model from the wall times of completed runs in a database.
