@@ -72,17 +72,12 @@ WindowMax window_maximum(const std::vector<double>& profile, int window) {
   const int n = static_cast<int>(profile.size());
   if (n == 0) return best;
   window = std::clamp(window, 1, n);
-  double sum = 0;
-  for (int k = 0; k < window; ++k) sum += profile[k];
-  best.value = sum / window;
-  for (int k = window; k < n; ++k) {
-    // A running sum drifts; recompute it exactly every so often.
-    sum += profile[k] - profile[k - window];
-    if (k % 256 == 0) {
-      sum = 0;
-      for (int j = k - window + 1; j <= k; ++j) sum += profile[j];
-    }
-    if (sum / window > best.value) { best.value = sum / window; best.first = k - window + 1; }
+  // Each window summed afresh: O(n · window) on a few hundred bins, read
+  // once per result, and no running sum to drift.
+  for (int first = 0; first + window <= n; ++first) {
+    double sum = 0;
+    for (int k = first; k < first + window; ++k) sum += profile[k];
+    if (first == 0 || sum / window > best.value) { best.value = sum / window; best.first = first; }
   }
   return best;
 }

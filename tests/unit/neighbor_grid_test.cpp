@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <algorithm>
 #include <random>
 #include <vector>
 
@@ -122,4 +123,59 @@ TEST(NeighborGrid, LevelsWrapAcrossAPeriodicBoundary) {
   compare(c, g, true, 100, missing, pairs);
   EXPECT_EQ(missing, 0u) << "of " << pairs << " pairs";
   EXPECT_GT(pairs, 100000u);
+}
+
+namespace {
+
+// A spray: 40 fragments of 30 particles (h ≈ 0.15, within 0.5 of their
+// centre) scattered over [0, 1000) × [0, 400), as a debris cloud spreads.
+// Its level has (1000/0.33)·(400/0.33) ≈ 3.7 million cells for 1 200
+// particles, far above 4 × 1 200 + 4 096: it is kept as sparse rows.
+Cloud spray() {
+  Cloud c;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int f = 0; f < 40; ++f) {
+    const double cx = 1000 * u(rng), cy = 400 * u(rng);
+    for (int k = 0; k < 30; ++k) {
+      c.x.push_back(cx + u(rng) - 0.5);
+      c.y.push_back(cy + u(rng) - 0.5);
+      c.h.push_back(0.15 * (1.0 + 0.1 * u(rng)));
+    }
+  }
+  return c;
+}
+
+}  // namespace
+
+TEST(NeighborGrid, ASparseSprayFindsEveryPairThroughItsRows) {
+  const Cloud c = spray();
+  NeighborGrid g;
+  g.build_levels(c.x.data(), c.y.data(), c.h.data(), c.x.size(), kernel::kSupport, {});
+  std::size_t missing = 0, pairs = 0;
+  const std::uint64_t candidates = compare(c, g, false, 0, missing, pairs);
+  EXPECT_EQ(missing, 0u) << "of " << pairs << " pairs";
+  EXPECT_GT(pairs, 5000u);
+  // Only the fragment itself is visited: at most its 30 particles each.
+  EXPECT_LE(candidates, 30u * c.x.size());
+  // The sorted order is by row, then column, then index: a permutation.
+  std::vector<std::uint32_t> sorted(g.order().begin(), g.order().end());
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t k = 0; k < sorted.size(); ++k) ASSERT_EQ(sorted[k], k);
+}
+
+TEST(NeighborGrid, ASparseSprayWrapsAcrossAPeriodicBoundary) {
+  Cloud c = spray();
+  // The first fragment straddles the seam at x = 0 / 1000.
+  for (int k = 0; k < 30; ++k) c.x[k] = std::fmod(c.x[k] - c.x[0] + 1000.2, 1000.0);
+  GridGeometry geo;
+  geo.periodic_x = true;
+  geo.period_x0 = 0;
+  geo.period_x1 = 1000;
+  NeighborGrid g;
+  g.build_levels(c.x.data(), c.y.data(), c.h.data(), c.x.size(), kernel::kSupport, geo);
+  std::size_t missing = 0, pairs = 0;
+  compare(c, g, true, 1000, missing, pairs);
+  EXPECT_EQ(missing, 0u) << "of " << pairs << " pairs";
+  EXPECT_GT(pairs, 5000u);
 }
