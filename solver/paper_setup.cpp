@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "solver/checkpoint/archive.h"
+
 namespace whipple::solver {
 
 // Presets (docs/walls.md "Resolution"). The debris spacing sets the time step
@@ -240,6 +242,11 @@ WallWaker::WallWaker(Simulation& sim, double wake_distance) : sim_(sim) {
   awake_ = !any;
   if (awake_) wake_time_ = 0;
   distance_ = wake_distance > 0 ? wake_distance : 3.0 * sim.smoothing_length_max();
+}
+
+void WallWaker::checkpoint(checkpoint::Archive& a) {
+  a.io(awake_);
+  a.io(wake_time_);
 }
 
 void WallWaker::check() {

@@ -135,6 +135,8 @@ class WallWaker : public StepObserver {
   explicit WallWaker(Simulation& sim, double wake_distance = 0);
   void on_start(const Simulation& sim) override { check(); }
   void on_step(const Simulation& sim) override { check(); }
+  std::string checkpoint_name() const override { return "wall_waker"; }
+  void checkpoint(checkpoint::Archive& a) override;
   bool awake() const { return awake_; }
   double wake_time() const { return wake_time_; }  // s; < 0 while asleep
 

@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "solver/checkpoint/archive.h"
 #include "solver/kernel.h"
 
 namespace whipple::solver {
@@ -190,9 +191,47 @@ double Simulation::step() {
   return dt;
 }
 
+void Simulation::checkpoint(checkpoint::Archive& a) {
+  a.begin("simulation");
+  a.expect(static_cast<std::uint64_t>(model_.bodies.size()), "number of bodies");
+  a.expect(static_cast<std::uint64_t>(model_.layers.size()), "number of layers");
+  a.expect(static_cast<std::uint64_t>(model_.materials.size()), "number of materials");
+  a.expect(settings_.end_time, "end time");
+  a.expect(settings_.courant, "Courant number");
+  a.io(time_);
+  a.io(last_dt_);
+  a.io(steps_);
+  a.io(initial_);
+  a.io(removed_);
+  a.io(pair_interactions_);
+  a.io(particle_evaluations_);
+  a.io(timings_);
+  a.io(wall_seconds_);
+#define WHIPPLE_FIELD_IO(name) a.io(ps_.name);
+  WHIPPLE_STATE_FIELDS(WHIPPLE_FIELD_IO)
+  WHIPPLE_AUX_REAL_FIELDS(WHIPPLE_FIELD_IO)
+  WHIPPLE_INT_FIELDS(WHIPPLE_FIELD_IO)
+#undef WHIPPLE_FIELD_IO
+  a.end();
+  if (a.loading()) {
+    const std::size_t n = ps_.x.size();
+    bool same = true;
+#define WHIPPLE_FIELD_SIZE(name) same = same && ps_.name.size() == n;
+    WHIPPLE_STATE_FIELDS(WHIPPLE_FIELD_SIZE)
+    WHIPPLE_AUX_REAL_FIELDS(WHIPPLE_FIELD_SIZE)
+    WHIPPLE_INT_FIELDS(WHIPPLE_FIELD_SIZE)
+#undef WHIPPLE_FIELD_SIZE
+    if (!same) throw checkpoint::CheckpointError("the checkpoint's particle fields differ in length");
+    resumed_ = true;
+  }
+}
+
 void Simulation::run() {
-  const auto start = Clock::now();
-  for (auto* o : observers_) o->on_start(*this);
+  // A resumed run continues its clock from the checkpoint's.
+  const double wall_before = resumed_ ? wall_seconds_ : 0.0;
+  const auto start = Clock::now() - std::chrono::duration_cast<Clock::duration>(
+                                        std::chrono::duration<double>(wall_before));
+  for (auto* o : observers_) resumed_ ? o->on_resume(*this) : o->on_start(*this);
   const double eps = 1e-12 * settings_.end_time;
   end_reason_ = "end_time";
   while (time_ < settings_.end_time - eps) {

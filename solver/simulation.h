@@ -18,6 +18,8 @@
 
 namespace whipple::solver {
 
+namespace checkpoint { class Archive; }
+
 struct SimulationSettings {
   double end_time = 0;           // s
   double courant = 0.3;          // ω of eq. (23)
@@ -63,6 +65,15 @@ class StepObserver {
   // Non-empty when the run should end after this step (a settled verdict);
   // asked after every step, once all observers have seen it.
   virtual std::string stop_reason() const { return {}; }
+
+  // Called instead of on_start when the run continues from a checkpoint.
+  virtual void on_resume(const Simulation&) {}
+  // Checkpoints (docs/checkpoints.md): an observer whose state matters for
+  // the rest of the run returns a name and lists that state in checkpoint(),
+  // which both saves and restores it (solver/checkpoint/archive.h). The
+  // default: no state.
+  virtual std::string checkpoint_name() const { return {}; }
+  virtual void checkpoint(checkpoint::Archive&) {}
 };
 
 // The particle that sets the step of eq. (23), and its terms.
@@ -80,6 +91,9 @@ class ParticleAdapter {
   virtual ~ParticleAdapter() = default;
   virtual int interval() const = 0;
   virtual void apply(Simulation&) = 0;
+  // Its state for checkpoints, as StepObserver::checkpoint.
+  virtual std::string checkpoint_name() const { return {}; }
+  virtual void checkpoint(checkpoint::Archive&) {}
 };
 
 struct SimulationTimings {
@@ -123,6 +137,14 @@ class Simulation {
 
   void add_observer(StepObserver* observer) { observers_.push_back(observer); }
   void set_adapter(ParticleAdapter* adapter) { adapter_ = adapter; }
+  const std::vector<StepObserver*>& observers() const { return observers_; }
+  ParticleAdapter* adapter() const { return adapter_; }
+
+  // Saves or restores the time-loop state and every particle field (the
+  // model and settings are rebuilt from the scenario). After a restore,
+  // run() continues the run: observers get on_resume, not on_start.
+  void checkpoint(checkpoint::Archive& archive);
+  bool resumed() const { return resumed_; }
 
   // Evaluates the EOS and all rates for the current particle state (used by
   // the integrator at each stage; public for verification and benchmarks).
@@ -167,6 +189,7 @@ class Simulation {
   std::uint64_t pair_interactions_ = 0, particle_evaluations_ = 0;
   SimulationTimings timings_;
   double wall_seconds_ = 0;
+  bool resumed_ = false;
 };
 
 }  // namespace whipple::solver

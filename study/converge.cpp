@@ -68,6 +68,7 @@ class CheckPlan final : public DrivePlan {
     q.overrides = run_overrides(inputs_[i].spec, run.value);
     q.threads = opt_.threads_per_job;
     q.time_limit_s = limits_.run_time_limit_s;
+    q.checkpoint_every_s = limits_.checkpoint_every_s;
     return q;
   }
 

@@ -1,5 +1,7 @@
 #include "study/executor.h"
 
+#include "solver/checkpoint/run_checkpoint.h"
+
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
@@ -87,6 +89,11 @@ db::RunEnd read_run_result(const std::string& run_dir, int exit_code, bool timed
     e.message = "killed by signal " + std::to_string(-exit_code) + " (" + strsignal(-exit_code) + ")";
     return e;
   }
+  if (exit_code == 3) {  // simulate's kExitCheckpointed
+    e.completed = false;
+    e.message = "stopped by a signal after writing a checkpoint (the next attempt continues from it)";
+    return e;
+  }
   if (exit_code != 0) {
     e.completed = false;
     if (e.message.empty()) {
@@ -120,6 +127,44 @@ db::RunEnd read_run_result(const std::string& run_dir, int exit_code, bool timed
   e.i_max = opt_number(r["i_max_N_s_per_m2"]);
   e.i_max_x = opt_number(r["i_max_x_m"]);
   return e;
+}
+
+// --- the command line of a run, and its checkpoint ---------------------------------
+
+std::vector<std::string> simulate_argv(const std::string& binary, const RunRequest& r, bool resume) {
+  std::vector<std::string> a = {binary, "simulate"};
+  if (resume) {
+    // The checkpoint names the scenario, its options and the interval.
+    a.insert(a.end(), {"--resume", r.run_dir});
+  } else {
+    a.insert(a.end(), {r.scenario, "--out", r.run_dir});
+  }
+  a.insert(a.end(), {"--quiet", "--threads", std::to_string(r.threads)});
+  if (!resume && r.checkpoint_every_s > 0) {
+    char b[48];
+    std::snprintf(b, sizeof b, "%.17gs", r.checkpoint_every_s);
+    a.insert(a.end(), {"--checkpoint-every", b});
+  }
+  if (!resume)
+    for (const auto& o : r.overrides) a.insert(a.end(), {"--set", o});
+  return a;
+}
+
+bool resumable_checkpoint(const RunRequest& r, std::string* why) {
+  namespace ck = solver::checkpoint;
+  if (why) why->clear();
+  const fs::path file = fs::path(r.run_dir) / ck::kFileName;
+  std::error_code ec;
+  if (!fs::exists(file, ec)) return false;
+  try {
+    (void)ck::Archive::for_loading(ck::read_file(file));  // every section whole, every checksum right
+    (void)ck::read_header(file);                           // and of this format version
+    return true;
+  } catch (const ck::CheckpointError& e) {
+    if (why) *why = e.what();
+    fs::remove(file, ec);
+    return false;
+  }
 }
 
 // --- the synthetic law of the testing executor --------------------------------

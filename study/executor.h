@@ -24,7 +24,17 @@ struct RunRequest {
   std::vector<std::string> overrides;  // `key=value` for --set
   int threads = 1;                     // --threads of the run
   double time_limit_s = 0;             // 0: none
+  double checkpoint_every_s = 0;       // wall clock between checkpoints; 0: none
 };
+
+// The `whipple simulate` command line of a run: a fresh start, or with
+// `resume` a continuation from the checkpoint in its directory.
+std::vector<std::string> simulate_argv(const std::string& binary, const RunRequest& r, bool resume);
+
+// Whether r's directory holds a checkpoint the run can continue from (whole,
+// every checksum right). A damaged one is removed, and `why` then says what
+// was wrong with it (the run starts again from t = 0).
+bool resumable_checkpoint(const RunRequest& r, std::string* why);
 
 struct RunCompletion {
   std::int64_t run_id = 0;

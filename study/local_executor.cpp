@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <thread>
@@ -33,27 +34,25 @@ class LocalExecutor final : public Executor {
   int slots() const override { return jobs_; }
   int in_flight() const override { return static_cast<int>(procs_.size()); }
 
-  std::vector<std::string> argv_of(const RunRequest& r) const {
-    std::vector<std::string> a = {binary_, "simulate", r.scenario, "--out", r.run_dir, "--quiet",
-                                  "--threads", std::to_string(r.threads)};
-    for (const auto& o : r.overrides) {
-      a.push_back("--set");
-      a.push_back(o);
-    }
-    return a;
-  }
   std::string describe(const RunRequest& r) const override {
     std::string s;
-    for (const auto& a : argv_of(r)) s += (s.empty() ? "" : " ") + a;
+    for (const auto& a : simulate_argv(binary_, r, false)) s += (s.empty() ? "" : " ") + a;
     return s;
   }
 
   std::string submit(const RunRequest& r) override {
+    // A run interrupted with a checkpoint continues from it; otherwise
+    // (none, or a damaged one) it starts from t = 0 in an emptied directory.
+    std::string why;
+    const bool resume = resumable_checkpoint(r, &why);
+    if (!why.empty())
+      std::fprintf(stderr, "whipple: run %lld: its checkpoint cannot be used (%s); it runs again from t = 0\n",
+                   static_cast<long long>(r.run_id), why.c_str());
     std::error_code ec;
-    fs::remove_all(r.run_dir, ec);  // a previous attempt's files
+    if (!resume) fs::remove_all(r.run_dir, ec);  // a previous attempt's files
     fs::create_directories(r.run_dir, ec);
     if (ec) throw std::runtime_error("cannot create run directory " + r.run_dir + ": " + ec.message());
-    const std::vector<std::string> args = argv_of(r);
+    const std::vector<std::string> args = simulate_argv(binary_, r, resume);
     std::vector<char*> cargs;
     for (const auto& a : args) cargs.push_back(const_cast<char*>(a.c_str()));
     cargs.push_back(nullptr);
@@ -65,7 +64,8 @@ class LocalExecutor final : public Executor {
       setpgid(0, 0);
       prctl(PR_SET_PDEATHSIG, SIGKILL);
       if (getppid() != parent) _exit(127);  // the orchestrator died before prctl
-      const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      // A resumed run adds to the log of its earlier part.
+      const int fd = open(log.c_str(), O_WRONLY | O_CREAT | (resume ? O_APPEND : O_TRUNC), 0644);
       if (fd >= 0) {
         dup2(fd, 1);
         dup2(fd, 2);
@@ -77,7 +77,7 @@ class LocalExecutor final : public Executor {
       _exit(127);
     }
     setpgid(pid, pid);  // both sides, so a kill of the group never misses
-    procs_[r.run_id] = Proc{pid, r, Clock::now(), false};
+    procs_[r.run_id] = Proc{pid, r, Clock::now(), false, resume};
     return "pid:" + std::to_string(pid);
   }
 
@@ -102,8 +102,15 @@ class LocalExecutor final : public Executor {
         if (w == p.pid) {
           const int code = WIFEXITED(status) ? WEXITSTATUS(status)
                                              : (WIFSIGNALED(status) ? -WTERMSIG(status) : -1);
-          out.push_back({it->first, read_run_result(p.req.run_dir, code, p.timed_out,
-                                                    p.req.time_limit_s, elapsed)});
+          db::RunEnd end = read_run_result(p.req.run_dir, code, p.timed_out, p.req.time_limit_s, elapsed);
+          if (p.resumed && code == 2) {
+            // simulate refused the checkpoint (another scenario file, say):
+            // the next attempt must not meet it again.
+            std::error_code ec;
+            fs::remove(fs::path(p.req.run_dir) / "checkpoint.bin", ec);
+            end.message += " (the run's checkpoint was refused; the next attempt starts from t = 0)";
+          }
+          out.push_back({it->first, end});
           it = procs_.erase(it);
         } else {
           ++it;
@@ -124,21 +131,35 @@ class LocalExecutor final : public Executor {
     waitpid(it->second.pid, &status, 0);
     procs_.erase(it);
   }
+  // SIGTERM first: a run that writes checkpoints writes one and exits
+  // (status 3), so the next drive continues it; whatever still runs after
+  // the grace time is killed.
   void cancel_all() override {
-    for (auto& [id, p] : procs_) kill(-p.pid, SIGKILL);
+    for (auto& [id, p] : procs_) kill(-p.pid, SIGTERM);
+    const auto until = Clock::now() + std::chrono::seconds(kStopGraceSeconds);
     for (auto& [id, p] : procs_) {
       int status = 0;
-      waitpid(p.pid, &status, 0);
+      while (waitpid(p.pid, &status, WNOHANG) == 0) {
+        if (Clock::now() >= until) {
+          kill(-p.pid, SIGKILL);
+          waitpid(p.pid, &status, 0);
+          break;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      }
     }
     procs_.clear();
   }
 
  private:
+  // Long enough for a fine run to finish its step and write its checkpoint.
+  static constexpr int kStopGraceSeconds = 60;
   struct Proc {
     pid_t pid;
     RunRequest req;
     Clock::time_point start;
     bool timed_out;
+    bool resumed;
   };
   int jobs_;
   std::string binary_;

@@ -79,6 +79,7 @@ class SearchPlan final : public DrivePlan {
     q.overrides = run_overrides(*specs_[i], run.value);
     q.threads = opt_.threads_per_job;
     q.time_limit_s = spec_.run_time_limit_s;
+    q.checkpoint_every_s = spec_.checkpoint_every_s;
     return q;
   }
 

@@ -5,12 +5,17 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <map>
 #include <ostream>
 #include <sstream>
 
+#include "solver/checkpoint/run_checkpoint.h"
 #include "study/progress.h"
 
 namespace whipple::study {
+
+namespace fs = std::filesystem;
 
 db::SeriesRecord to_record(const StudySpec& study, const SeriesSpec& s, int ordinal) {
   db::SeriesRecord r;
@@ -399,6 +404,41 @@ void print_status(std::ostream& out, db::Store& store, const db::StudyRecord& st
   };
   counts("runs by state", by_state);
   if (!check_states.empty()) counts("check runs by state", check_states);
+  print_runs_in_progress(out, store, study);
+}
+
+void print_runs_in_progress(std::ostream& out, db::Store& store, const db::StudyRecord& study) {
+  namespace ck = solver::checkpoint;
+  std::map<std::int64_t, std::string> series_key;
+  for (const auto& s : store.series_of_study(study.id)) series_key[s.id] = s.key;
+  std::vector<std::string> lines;
+  for (db::RunKind kind : {db::RunKind::Search, db::RunKind::Check}) {
+    for (const auto& r : store.runs_of_study(study.id, kind)) {
+      if (r.state != "running" && r.state != "pending") continue;
+      const fs::path file = fs::path(r.run_dir) / ck::kFileName;
+      std::error_code ec;
+      const bool have = !r.run_dir.empty() && fs::exists(file, ec);
+      if (r.state == "pending" && !have) continue;  // not started yet
+      std::string line = "    run " + std::to_string(r.id) + " " + series_key[r.series_id] +
+                         (r.check_resolution.empty() ? "" : " (check at " + r.check_resolution + ")") + ": " +
+                         (r.state == "running" ? "running" : "interrupted");
+      if (!have) {
+        line += ", no checkpoint yet";
+      } else {
+        try {
+          const ck::CheckpointHeader h = ck::read_header(file);
+          line += ", checkpoint at t = " + format_sim_time(h.time) + " of " + format_sim_time(h.end_time) +
+                  " (step " + std::to_string(h.step) + ", written " + h.written_at + ")";
+        } catch (const ck::CheckpointError& e) {
+          line += std::string(", checkpoint unreadable (") + e.what() + "): it runs again from t = 0";
+        }
+      }
+      lines.push_back(line);
+    }
+  }
+  if (lines.empty()) return;
+  out << "  runs in progress:\n";
+  for (const auto& l : lines) out << l << "\n";
 }
 
 }  // namespace whipple::study

@@ -71,6 +71,9 @@ void print_plan(std::ostream& out, const StudySpec& study, const std::vector<Ser
 // separate the outcomes, and the resolution check; then the runs per state.
 // Derived from the runs, as the orchestrator derives it.
 void print_status(std::ostream& out, db::Store& store, const db::StudyRecord& study);
+// The runs that are running or were interrupted, with the simulated time of
+// their last checkpoint and when it was written (part of print_status).
+void print_runs_in_progress(std::ostream& out, db::Store& store, const db::StudyRecord& study);
 // One line on a series' resolution check: "held at default (E_max,b +1.2%, I_max,b -0.4%)", ...
 std::string check_text(const db::ResolutionCheck& c);
 

@@ -8,6 +8,7 @@
 
 #include "study/materials_io.h"
 #include "study/paper_io.h"
+#include "study/study_spec.h"
 
 namespace whipple::study {
 
@@ -365,8 +366,19 @@ LoadedScenario read_scenario_document(YamlDocument& doc, const std::vector<std::
 }
 
 LoadedScenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+  InputFileRecord record;
   YamlDocument doc = YamlDocument::load_file(path);
-  return read_scenario_document(doc, overrides);
+  LoadedScenario out = read_scenario_document(doc, overrides);
+  out.input_files = record.files();
+  out.overrides = overrides;
+  return out;
+}
+
+std::string scenario_fingerprint(const LoadedScenario& scenario) {
+  std::string text;
+  for (const auto& [path, digest] : scenario.input_files) text += "file " + digest + "\n";
+  for (const auto& o : scenario.overrides) text += "set " + o + "\n";
+  return sha256_hex(text);
 }
 
 solver::BuiltScenario build_loaded_scenario(const LoadedScenario& scenario) {

@@ -42,6 +42,10 @@ struct LoadedScenario {
   std::string kind;            // its top-level key
   double output_every = 0;     // s of simulated time between VTK frames
   std::vector<RunExtrasFactory> extras;
+  // The files read to make it (the scenario, material files) with the
+  // SHA-256 of each, and the --set options applied.
+  std::vector<std::pair<std::string, std::string>> input_files;
+  std::vector<std::string> overrides;
 
   // Where things are defined, to report errors found later (by the solver's
   // build_scenario) at the right place.
@@ -58,6 +62,10 @@ LoadedScenario read_scenario_document(YamlDocument& doc, const std::vector<std::
 // Builds the particles; the solver's plain std::invalid_argument messages are
 // mapped to the position of the body or layer they name. Throws InputError.
 solver::BuiltScenario build_loaded_scenario(const LoadedScenario& scenario);
+
+// SHA-256 over the contents of the input files and the overrides: equal for
+// two loads that build the same run, whatever the files' paths.
+std::string scenario_fingerprint(const LoadedScenario& scenario);
 
 // --- extension points -----------------------------------------------------------
 // A scenario kind: reads its (overridden) mapping `main` of `doc`.

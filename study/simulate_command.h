@@ -1,9 +1,14 @@
 #pragma once
-// `whipple simulate SCENARIO.yaml --out DIR [--set key=value]... [--threads N] [--quiet]`
-// (docs/design.md "Contracts"): validate everything, then create DIR, run
-// with the VTK writer and a progress display, and write DIR/result.json.
+// `whipple simulate SCENARIO.yaml --out DIR [--set key=value]... [--threads N] [--quiet]
+//                  [--checkpoint-every DURATION]`
+// `whipple simulate --resume DIR`
+// (docs/design.md "Contracts", docs/checkpoints.md): validate everything,
+// then create DIR, run with the VTK writer and a progress display, and write
+// DIR/result.json. With checkpoints, DIR/checkpoint.bin holds the last one
+// until the run has its result; --resume continues from it.
 // Exit status 0: completed; 1: the run failed (result.json says why);
-// 2: bad input, nothing written.
+// 2: bad input or an unusable checkpoint, nothing written; 3: stopped by
+// SIGTERM or SIGUSR1 after writing a checkpoint (resume to continue).
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -23,7 +28,12 @@ struct SimulateOptions {
   std::vector<std::string> overrides;  // --set key=value
   int threads = 0;                     // 0: OpenMP's default
   bool quiet = false;
+  std::string checkpoint_every;        // a duration with its unit; empty: none (or the checkpoint's)
+  std::string resume;                  // a run directory with a checkpoint
 };
+
+// Exit status of a run stopped by a signal after writing its checkpoint.
+inline constexpr int kExitCheckpointed = 3;
 
 // Adds the `simulate` subcommand to the CLI.
 void register_simulate(CLI::App& app);
@@ -37,6 +47,8 @@ struct RunOptions {
   std::FILE* err = stderr;
   // Recorded in result.json ("input").
   std::vector<std::string> overrides;
+  double checkpoint_every = 0;  // s of wall clock; 0: no periodic checkpoint
+  bool resume = false;          // continue from out/checkpoint.bin
 };
 
 // Runs a loaded scenario into `out` (the orchestrator's in-process entry).

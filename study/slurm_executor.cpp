@@ -244,18 +244,9 @@ class SlurmExecutor final : public Executor {
   int in_flight() const override { return static_cast<int>(jobs_.size()); }
   bool durable_handles() const override { return true; }
 
-  std::vector<std::string> argv_of(const RunRequest& r) const {
-    std::vector<std::string> a = {binary_, "simulate", r.scenario, "--out", r.run_dir, "--quiet",
-                                  "--threads", std::to_string(r.threads)};
-    for (const auto& o : r.overrides) {
-      a.push_back("--set");
-      a.push_back(o);
-    }
-    return a;
-  }
   std::string describe(const RunRequest& r) const override {
     std::string s;
-    for (const auto& a : argv_of(r)) s += (s.empty() ? "" : " ") + a;
+    for (const auto& a : simulate_argv(binary_, r, false)) s += (s.empty() ? "" : " ") + a;
     return s;
   }
 
@@ -269,13 +260,24 @@ class SlurmExecutor final : public Executor {
     const bool array = rs.size() > 1;
     const std::string name = array ? "whipple-" + opt_.tag + "-array-r" + std::to_string(rs.front().run_id)
                                    : "whipple-" + opt_.tag + "-" + run_word(rs.front());
-    std::vector<std::string> argv = {"sbatch", "--parsable", "--no-requeue", "--nodes=1", "--ntasks=1",
+    // Runs that write checkpoints may go back into the queue (their script
+    // requeues them after the time-limit warning); others never run twice.
+    const bool checkpoints = rs.front().checkpoint_every_s > 0;
+    std::vector<std::string> argv = {"sbatch", "--parsable", checkpoints ? "--requeue" : "--no-requeue",
+                                     "--nodes=1", "--ntasks=1",
                                      "--cpus-per-task=" + std::to_string(std::max(1, rs.front().threads)),
                                      "--job-name=" + name, "--comment=" + comment};
     if (!opt_.partition.empty()) argv.push_back("--partition=" + opt_.partition);
     if (!opt_.account.empty()) argv.push_back("--account=" + opt_.account);
     const double limit = opt_.time_limit_s > 0 ? opt_.time_limit_s : rs.front().time_limit_s;
-    if (limit > 0) argv.push_back("--time=" + std::to_string(std::max(1LL, static_cast<long long>(std::ceil(limit / 60)))));
+    if (limit > 0) {
+      const long long minutes = std::max(1LL, static_cast<long long>(std::ceil(limit / 60)));
+      argv.push_back("--time=" + std::to_string(minutes));
+      // The warning before the limit, to the batch shell: a quarter of the
+      // limit, at most 5 minutes (SLURM sends it up to a minute early).
+      if (checkpoints)
+        argv.push_back("--signal=B:USR1@" + std::to_string(std::min(300LL, std::max(10LL, minutes * 15))));
+    }
     std::string script;
     if (!array) {
       argv.push_back("--chdir=" + rs.front().run_dir);
@@ -403,18 +405,54 @@ class SlurmExecutor final : public Executor {
   }
 
   void write_job_script(const RunRequest& r) const {
+    // A checkpoint of an earlier attempt stays (the run continues from it);
+    // without one, or with a damaged one, the directory starts empty.
+    std::string why;
+    const bool resume = resumable_checkpoint(r, &why);
+    if (!why.empty())
+      std::cerr << "whipple: run " << r.run_id << ": its checkpoint cannot be used (" << why
+                << "); it runs again from t = 0\n";
     std::error_code ec;
-    fs::remove_all(r.run_dir, ec);  // a previous attempt's files
+    if (!resume) fs::remove_all(r.run_dir, ec);  // a previous attempt's files
     fs::create_directories(r.run_dir, ec);
     if (ec) throw ExecutorError("cannot create run directory " + r.run_dir + ": " + ec.message());
+    auto command = [&](bool from_checkpoint) {
+      std::string c;
+      for (const auto& a : simulate_argv(binary_, r, from_checkpoint)) c += " " + shell_quote(a);
+      return c;
+    };
     const std::string path = r.run_dir + "/job.sh";
     std::ofstream s(path);
     s << "#!/bin/bash\n"
       << "# whipple run " << r.run_id << ", attempt " << r.attempt + 1 << ": written by `whipple run --executor slurm`.\n"
-      << "cd " << shell_quote(r.run_dir) << " || exit 2\n"
-      << "exec";
-    for (const auto& a : argv_of(r)) s << " " << shell_quote(a);
-    s << " > " << shell_quote(r.run_dir + "/simulate.log") << " 2>&1\n";
+      << "cd " << shell_quote(r.run_dir) << " || exit 2\n";
+    if (r.checkpoint_every_s <= 0) {
+      s << "exec" << command(false) << " > simulate.log 2>&1\n";
+    } else {
+      // With a checkpoint here (a requeued job, a later attempt) the run
+      // continues from it. SLURM's warning before the time limit
+      // (--signal=B:USR1) makes the run write a checkpoint and stop (exit
+      // status 3), and the job goes back into the queue to continue; SIGTERM
+      // (scancel) writes one without the requeue.
+      s << "if [ -f checkpoint.bin ]; then set --" << command(true) << "\n"
+        << "else set --" << command(false) << "\nfi\n"
+        << "\"$@\" >> simulate.log 2>&1 &\n"
+        << "run=$!\nrequeue=\n"
+        << "trap 'requeue=1; kill -USR1 $run 2>/dev/null' USR1\n"
+        << "trap 'kill -TERM $run 2>/dev/null' TERM\n"
+        << "wait $run; rc=$?\n"
+        << "while kill -0 $run 2>/dev/null; do wait $run; rc=$?; done\n"
+        << "if [ -n \"$requeue\" ] && [ -f checkpoint.bin ] && [ ! -f result.json ]; then\n"
+        << "  echo \"whipple: requeued after a checkpoint at the time-limit warning\" >> simulate.log\n"
+        << "  job=$SLURM_JOB_ID\n"
+        << "  [ -n \"$SLURM_ARRAY_JOB_ID\" ] && job=${SLURM_ARRAY_JOB_ID}_$SLURM_ARRAY_TASK_ID\n"
+        << "  scontrol requeue \"$job\" && exit 0\n"
+        << "fi\n"
+        << "# A trap that interrupted the last wait leaves its own status: the result decides.\n"
+        << "if [ $rc -gt 128 ] && [ -f result.json ]; then\n"
+        << "  grep -q '\"status\": \"completed\"' result.json && rc=0 || rc=1\nfi\n"
+        << "exit $rc\n";
+    }
     if (!s.flush()) throw ExecutorError("cannot write " + path);
     s.close();
     fs::permissions(path, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec,

@@ -518,6 +518,9 @@ RunLimits read_run_limits(const Ctx& c, const YAML::Node& st) {
   if (st["max_attempts"]) l.max_attempts = static_cast<int>(integer(c, st["max_attempts"], "max_attempts", 1, 100));
   if (st["run_time_limit"])
     l.run_time_limit_s = positive_quantity(c, st["run_time_limit"], units::kinds::time, "run_time_limit");
+  if (st["run_checkpoint_every"])
+    l.checkpoint_every_s =
+        positive_quantity(c, st["run_checkpoint_every"], units::kinds::time, "run_checkpoint_every");
   return l;
 }
 }  // namespace
@@ -548,7 +551,7 @@ StudySpec parse_study(const std::string& text, const std::string& file, const st
   const YAML::Node st = require_map(c, root["study"], "the study");
   check_keys(c, st, "`study`",
              {"name", "description", "scenario", "resolution", "sp_counts_as_failure",
-              "max_attempts", "run_time_limit", "set", "series"});
+              "max_attempts", "run_time_limit", "run_checkpoint_every", "set", "series"});
 
   StudySpec spec;
   spec.file = file;
@@ -561,6 +564,7 @@ StudySpec parse_study(const std::string& text, const std::string& file, const st
   const RunLimits limits = read_run_limits(c, st);
   spec.max_attempts = limits.max_attempts;
   spec.run_time_limit_s = limits.run_time_limit_s;
+  spec.checkpoint_every_s = limits.checkpoint_every_s;
 
   // The scenario template, relative to the study file; the paper's by default.
   std::string scenario_text;

@@ -74,6 +74,10 @@ struct SeriesSpec {
   bool debris_only() const { return wall_type == kNoWall; }
 };
 
+// A study's runs write a checkpoint every 10 minutes of wall clock unless
+// `run_checkpoint_every` says otherwise (docs/checkpoints.md).
+inline constexpr double kDefaultCheckpointEvery = 600.0;
+
 struct StudySpec {
   std::string name;
   std::string description;
@@ -84,6 +88,8 @@ struct StudySpec {
   bool sp_is_failure = false;
   int max_attempts = 3;
   double run_time_limit_s = 0;  // 0: none
+  // Wall clock between a run's checkpoints (not in the hash: it changes no result).
+  double checkpoint_every_s = kDefaultCheckpointEvery;
   std::vector<SeriesSpec> series;
   std::string hash;          // SHA-256 of the canonical study and the scenario file
 };
@@ -96,6 +102,7 @@ StudySpec load_study(const std::string& path);
 struct RunLimits {
   int max_attempts = 3;
   double run_time_limit_s = 0;  // 0: none
+  double checkpoint_every_s = kDefaultCheckpointEvery;
 };
 RunLimits stored_run_limits(const std::string& text, const std::string& file);
 // The same from text already read (tests); base_dir resolves `scenario`.

@@ -16,7 +16,7 @@ struct BaseUnit {
 };
 
 // The gram (not the kilogram) is the base so that prefixes compose: kg, mg.
-constexpr std::array<BaseUnit, 10> kBaseUnits{{
+constexpr std::array<BaseUnit, 12> kBaseUnits{{
     {"m", 1.0, {1, 0, 0, 0}},
     {"g", 1e-3, {0, 1, 0, 0}},
     {"s", 1.0, {0, 0, 1, 0}},
@@ -27,6 +27,8 @@ constexpr std::array<BaseUnit, 10> kBaseUnits{{
     {"W", 1.0, {2, 1, -3, 0}},
     {"Hz", 1.0, {0, 0, -1, 0}},
     {"bar", 1e5, {-1, 1, -2, 0}},
+    {"min", 60.0, {0, 0, 1, 0}},   // wall-clock durations (checkpoint intervals)
+    {"h", 3600.0, {0, 0, 1, 0}},
 }};
 
 struct Prefix {

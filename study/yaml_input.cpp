@@ -1,5 +1,7 @@
 #include "study/yaml_input.h"
 
+#include "study/study_spec.h"
+
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
@@ -83,6 +85,20 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 
 }  // namespace
 
+// --- InputFileRecord ----------------------------------------------------------
+
+namespace {
+thread_local InputFileRecord* g_open_record = nullptr;
+}
+
+InputFileRecord::InputFileRecord() : outer_(g_open_record) { g_open_record = this; }
+InputFileRecord::~InputFileRecord() { g_open_record = outer_; }
+
+void InputFileRecord::add(const std::string& path, const std::string& text) {
+  files_.emplace_back(path, sha256_hex(text));
+  if (outer_) outer_->add(path, text);
+}
+
 // --- YamlDocument -------------------------------------------------------------
 
 YamlDocument YamlDocument::load_file(const std::string& path) {
@@ -90,6 +106,7 @@ YamlDocument YamlDocument::load_file(const std::string& path) {
   if (!in) throw InputError(path, 0, 0, std::string("cannot read the file: ") + std::strerror(errno));
   std::stringstream text;
   text << in.rdbuf();
+  if (g_open_record) g_open_record->add(path, text.str());
   return load_string(text.str(), path);
 }
 

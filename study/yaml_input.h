@@ -29,6 +29,24 @@ struct SourcePosition {
   }
 };
 
+// Every file YamlDocument::load_file reads while a record is open (on this
+// thread), with the SHA-256 of its contents: what a run was made of, so a
+// checkpoint can tell whether its scenario is still the same.
+class InputFileRecord {
+ public:
+  InputFileRecord();
+  ~InputFileRecord();
+  InputFileRecord(const InputFileRecord&) = delete;
+  InputFileRecord& operator=(const InputFileRecord&) = delete;
+  // (path, SHA-256 hex of the contents), in reading order.
+  const std::vector<std::pair<std::string, std::string>>& files() const { return files_; }
+  void add(const std::string& path, const std::string& text);
+
+ private:
+  std::vector<std::pair<std::string, std::string>> files_;
+  InputFileRecord* outer_;
+};
+
 class YamlDocument {
  public:
   // Loads a file; a missing file or a YAML syntax error is an InputError.

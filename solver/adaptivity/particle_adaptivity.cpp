@@ -6,6 +6,8 @@
 #include <numeric>
 #include <sstream>
 
+#include "solver/checkpoint/archive.h"
+
 namespace whipple::solver {
 
 namespace {
@@ -338,6 +340,18 @@ void ParticleAdaptivity::apply(ParticleSet& ps, const Model& model, const GridGe
   if (settings_.generation) generate(ps, model, px);
   if (settings_.merger) merge(ps, geometry, px);
   if (mesh_.elements().size() > 64 && 2 * mesh_.alive_count() < mesh_.elements().size()) mesh_.compact();
+}
+
+void ParticleAdaptivity::checkpoint(checkpoint::Archive& a) {
+  a.io(mesh_.elements());
+  a.io(spacing_);
+  a.io(h_ratio_);
+  a.io(next_id_);
+  a.io(initialized_);
+  a.io(cap_reached_);
+  a.io(generated_);
+  a.io(merged_);
+  a.io(dropped_);
 }
 
 void ParticleAdaptivity::apply(Simulation& sim) {

@@ -79,6 +79,9 @@ class ParticleAdaptivity final : public ParticleAdapter {
   // One check (steps 5-6) on the simulation's particles; triangulates the
   // initial lattice on the first call if initialize() was not called.
   void apply(Simulation& sim) override;
+  // The element mesh, the layers' spacings and h/Δx, the id counter and the counts.
+  std::string checkpoint_name() const override { return "adaptivity"; }
+  void checkpoint(checkpoint::Archive& a) override;
 
   // Builds the element mesh from the particles' initial lattice (x0, y0).
   void initialize(const Model& model, const ParticleSet& ps);

@@ -7,6 +7,8 @@
 #include <system_error>
 #include <unistd.h>
 
+#include "solver/checkpoint/archive.h"
+
 namespace whipple::solver::output {
 
 void RunRecorder::on_start(const Simulation& sim) {
@@ -15,6 +17,20 @@ void RunRecorder::on_start(const Simulation& sim) {
   initial_particles_ = sim.particles().size();
   particle_steps_ = 0;
   start_ = std::chrono::steady_clock::now();
+}
+
+void RunRecorder::on_resume(const Simulation&) {
+  started_ = true;
+  ended_ = false;
+  start_ = std::chrono::steady_clock::now();
+}
+
+void RunRecorder::checkpoint(checkpoint::Archive& a) {
+  a.io(initial_particles_);
+  a.io(particle_steps_);
+  double seconds = wall_seconds();
+  a.io(seconds);
+  if (a.loading()) earlier_seconds_ = seconds;
 }
 
 void RunRecorder::on_step(const Simulation& sim) { particle_steps_ += sim.particles().size(); }
@@ -27,7 +43,7 @@ void RunRecorder::on_end(const Simulation&) {
 double RunRecorder::wall_seconds() const {
   if (!started_) return 0.0;
   const auto stop = ended_ ? end_ : std::chrono::steady_clock::now();
-  return std::chrono::duration<double>(stop - start_).count();
+  return earlier_seconds_ + std::chrono::duration<double>(stop - start_).count();
 }
 
 std::string version_string() {

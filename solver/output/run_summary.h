@@ -41,6 +41,11 @@ class RunRecorder : public StepObserver {
   void on_start(const Simulation& sim) override;
   void on_step(const Simulation& sim) override;
   void on_end(const Simulation& sim) override;
+  // A resumed run counts on from the checkpoint: its particle updates and
+  // its wall time so far.
+  void on_resume(const Simulation& sim) override;
+  std::string checkpoint_name() const override { return "recorder"; }
+  void checkpoint(checkpoint::Archive& a) override;
 
   bool started() const { return started_; }
   std::uint64_t initial_particles() const { return initial_particles_; }
@@ -52,6 +57,7 @@ class RunRecorder : public StepObserver {
  private:
   bool started_ = false, ended_ = false;
   std::uint64_t initial_particles_ = 0, particle_steps_ = 0;
+  double earlier_seconds_ = 0;  // wall time before the checkpoint this run resumed from
   std::chrono::steady_clock::time_point start_, end_;
 };
 

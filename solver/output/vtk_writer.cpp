@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "solver/output/run_summary.h"
+#include "solver/checkpoint/archive.h"
 
 namespace whipple::solver::output {
 
@@ -175,6 +176,14 @@ void VtkWriter::on_step(const Simulation& sim) {
   if (t < next_time_ * (1 - 1e-12)) return;
   write_frame(sim);
   next_time_ = (std::floor(t / interval_ * (1 + 1e-12)) + 1) * interval_;
+}
+
+void VtkWriter::checkpoint(checkpoint::Archive& a) {
+  a.io(next_time_);
+  a.io(times_);
+  // A frame written after the checkpoint (before the run was stopped) is
+  // rewritten under the same number; the index lists what the checkpoint knew.
+  if (a.loading()) write_pvd();
 }
 
 void VtkWriter::on_end(const Simulation& sim) {

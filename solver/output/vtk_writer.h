@@ -23,6 +23,9 @@ class VtkWriter : public StepObserver {
   void on_start(const Simulation& sim) override;
   void on_step(const Simulation& sim) override;
   void on_end(const Simulation& sim) override;
+  // The frames written before the checkpoint stay; numbering continues.
+  std::string checkpoint_name() const override { return "vtk_writer"; }
+  void checkpoint(checkpoint::Archive& a) override;
 
   // Writes the current state as the next frame and updates particles.pvd.
   void write_frame(const Simulation& sim);

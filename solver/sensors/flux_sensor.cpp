@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "solver/checkpoint/archive.h"
 #include "solver/kernel.h"
 
 namespace whipple::solver {
@@ -124,6 +125,18 @@ std::vector<char> non_wall_mask(const ParticleSet& ps, const Model& model) {
 }
 
 void DebrisFluxSensor::on_start(const Simulation&) {}
+
+void DebrisFluxSensor::checkpoint(checkpoint::Archive& a) {
+  a.expect(static_cast<std::uint64_t>(fluence_.size()), "number of sensor bins");
+  a.io(fluence_);
+  a.io(impulse_);
+  a.io(history_);
+  a.io(events_);
+  a.io(energy_in_);
+  a.io(energy_out_);
+  a.io(impulse_in_);
+  a.io(last_t_);
+}
 
 void DebrisFluxSensor::on_step(const Simulation& sim) {
   const ParticleSet& ps = sim.particles();

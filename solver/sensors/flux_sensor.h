@@ -78,6 +78,8 @@ class DebrisFluxSensor : public StepObserver {
 
   void on_start(const Simulation& sim) override;
   void on_step(const Simulation& sim) override;
+  std::string checkpoint_name() const override { return "flux_sensor"; }
+  void checkpoint(checkpoint::Archive& a) override;
 
   // The crossing test itself, on explicit step-start and step-end states:
   // counted[i] = 1 for the particles that may be counted (not the wall).

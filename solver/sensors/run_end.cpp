@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "solver/checkpoint/archive.h"
+
 namespace whipple::solver {
 
 namespace {
@@ -130,6 +132,17 @@ void RunEndMonitor::write_json(output::JsonWriter& w) const {
   w.field("damage_depth", d);
   w.end_object();
   w.end_object();
+}
+
+void RunEndMonitor::checkpoint(checkpoint::Archive& a) {
+  a.io(history_);
+  a.io(next_);
+  a.io(peak_);
+  a.io(peak_time_);
+  a.io(calm_since_);
+  a.io(calm_loose_);
+  a.io(calm_depth_);
+  a.io(reason_);
 }
 
 }  // namespace whipple::solver

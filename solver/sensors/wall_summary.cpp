@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "solver/checkpoint/archive.h"
+
 namespace whipple::solver {
 
 void FluxSummary::write_json(output::JsonWriter& w) const {
@@ -121,6 +123,15 @@ void OutcomeMonitor::write_json(output::JsonWriter& w) const {
   w.field("ejecta_min_particles", settings_.ejecta_min_particles);
   w.end_object();
   w.end_object();
+}
+
+void OutcomeMonitor::checkpoint(checkpoint::Archive& a) {
+  a.io(next_);
+  a.io(checks_);
+  a.io(worst_);
+  a.io(last_);
+  a.io(worst_time_);
+  a.io(last_time_);
 }
 
 }  // namespace whipple::solver

@@ -33,6 +33,8 @@ class OutcomeMonitor final : public StepObserver, public output::SummaryContribu
   void on_step(const Simulation& sim) override;
   void on_end(const Simulation& sim) override;
   void write_json(output::JsonWriter& w) const override;
+  std::string checkpoint_name() const override { return "outcome_monitor"; }
+  void checkpoint(checkpoint::Archive& a) override;
 
   // Classifies now (also usable without a run).
   void check(const Simulation& sim);

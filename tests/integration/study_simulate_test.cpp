@@ -6,6 +6,7 @@
 // and that a run with bad input is stored as failed with the simulator's own
 // message while the rest of the study goes on.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
@@ -34,14 +35,22 @@ std::string str(const whipple::db::Cell& c) {
   return std::holds_alternative<std::string>(c) ? std::get<std::string>(c) : "";
 }
 
+// A fresh scratch directory for one test.
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / (name + "_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+const fs::path kTinyScenario =
+    fs::path(WHIPPLE_TEST_SOURCE_DIR) / "tests" / "integration" / "data" / "study_tiny_paper.yaml";
+
 }  // namespace
 
 TEST(StudySimulate, RealRunsThroughTheLocalExecutor) {
-  const fs::path dir = fs::temp_directory_path() / ("whipple_study_sim_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  const fs::path scenario =
-      fs::path(WHIPPLE_TEST_SOURCE_DIR) / "tests" / "integration" / "data" / "study_tiny_paper.yaml";
+  const fs::path dir = fresh_dir("whipple_study_sim");
+  const fs::path scenario = kTinyScenario;
   const fs::path study = dir / "study.yaml";
   std::ofstream(study) << "study:\n"
                           "  name: tiny-real\n"
@@ -135,11 +144,8 @@ TEST(StudySimulate, RealRunsThroughTheLocalExecutor) {
 }
 
 TEST(StudySimulate, ARunPastTheTimeLimitIsKilledAndStoredAsFailed) {
-  const fs::path dir = fs::temp_directory_path() / ("whipple_study_limit_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  const fs::path scenario =
-      fs::path(WHIPPLE_TEST_SOURCE_DIR) / "tests" / "integration" / "data" / "study_tiny_paper.yaml";
+  const fs::path dir = fresh_dir("whipple_study_limit");
+  const fs::path scenario = kTinyScenario;
   const fs::path study = dir / "study.yaml";
   // A Courant factor 100 times smaller than usual makes 3 us of the tiny
   // scenario take over a minute; the limit is 1 s.
@@ -168,5 +174,85 @@ TEST(StudySimulate, ARunPastTheTimeLimitIsKilledAndStoredAsFailed) {
   EXPECT_EQ(str(r.rows[0][0]), "failed");
   EXPECT_EQ(str(r.rows[0][1]), "exceeded the time limit of 1 s");
   EXPECT_GE(num(r.rows[0][2]), 1.0);  // killed only once the limit had passed
+  fs::remove_all(dir);
+}
+
+// A study stopped with SIGTERM while a run is going: the run writes a
+// checkpoint as it stops (docs/checkpoints.md), `status` shows where it
+// stands, and the next `whipple run` continues it from there (its
+// result.json says from when) to the very result of a study never stopped.
+TEST(StudySimulate, AStoppedStudyContinuesItsRunFromTheCheckpoint) {
+  const fs::path dir = fresh_dir("whipple_study_ckpt");
+  const fs::path scenario = kTinyScenario;
+  const fs::path study = dir / "study.yaml";
+  // A Courant factor 30 times smaller than usual: the run takes over a
+  // second, long enough to be stopped after its first checkpoint (0.2 s).
+  std::ofstream(study) << "study:\n"
+                          "  name: tiny-checkpoint\n"
+                          "  scenario: " << scenario.string() << "\n"
+                          "  resolution: coarse\n"
+                          "  run_checkpoint_every: 0.2 s\n"
+                          "  set: {time.end: 3 us, time.courant: 0.01}\n"
+                          "  series:\n"
+                          "    - name: debris\n"
+                          "      wall_type: none\n"
+                          "      projectile_mass: 0.11 g/cm\n"
+                          "      shield_thickness: 0.5 mm\n"
+                          "      sweep: {variable: velocity, values: [3 km/s]}\n";
+  auto whipple = [&](const std::string& args, const std::string& log) {
+    const std::string cmd = std::string(WHIPPLE_BINARY) + " " + args + " > " + (dir / log).string() + " 2>&1";
+    const int st = std::system(cmd.c_str());
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  };
+  // The reference: the same study, never stopped.
+  ASSERT_EQ(whipple("run " + study.string() + " --db " + (dir / "ref.db").string() + " --quiet", "ref"), 0)
+      << slurp(dir / "ref");
+
+  const std::string db = (dir / "s.db").string();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string log = (dir / "first").string();
+    if (!freopen(log.c_str(), "w", stdout) || !freopen(log.c_str(), "a", stderr)) _exit(126);
+    execl(WHIPPLE_BINARY, WHIPPLE_BINARY, "run", study.c_str(), "--db", db.c_str(), "--quiet", nullptr);
+    _exit(127);
+  }
+  // Stop it once its run has a checkpoint (a bounded wait).
+  fs::path run_dir;
+  for (int i = 0; i < 6000 && run_dir.empty(); ++i) {
+    std::error_code ec;
+    for (const auto& e : fs::recursive_directory_iterator(dir / "s.db.runs", ec))
+      if (e.path().filename() == "checkpoint.bin") run_dir = e.path().parent_path();
+    if (run_dir.empty()) usleep(10000);
+  }
+  ASSERT_FALSE(run_dir.empty()) << "no checkpoint within 60 s: " << slurp(dir / "first");
+  kill(pid, SIGTERM);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), 130) << slurp(dir / "first");
+  ASSERT_TRUE(fs::exists(run_dir / "checkpoint.bin"));
+  ASSERT_FALSE(fs::exists(run_dir / "result.json"));
+
+  ASSERT_EQ(whipple("status --db " + db, "status"), 0) << slurp(dir / "status");
+  EXPECT_NE(slurp(dir / "status").find("interrupted, checkpoint at t = "), std::string::npos)
+      << slurp(dir / "status");
+
+  ASSERT_EQ(whipple("run " + study.string() + " --db " + db + " --quiet", "second"), 0) << slurp(dir / "second");
+  const std::string result = slurp(run_dir / "result.json");
+  YAML::Node r = YAML::Load(result);
+  ASSERT_TRUE(r["checkpoints"]) << result;
+  EXPECT_GT(r["checkpoints"]["resumed_from_time_s"].as<double>(), 0.0) << result;
+  EXPECT_FALSE(fs::exists(run_dir / "checkpoint.bin"));  // finished: removed
+
+  // The same Ê_max and Î_max as the study never stopped, to the last bit.
+  Store a = Store::open((dir / "ref.db").string(), OpenMode::ReadOnly);
+  Store b = Store::open(db, OpenMode::ReadOnly);
+  const char* q = "SELECT e_max, i_max, state FROM runs";
+  const auto ra = a.query(q), rb = b.query(q);
+  ASSERT_EQ(ra.rows.size(), 1u);
+  ASSERT_EQ(rb.rows.size(), 1u);
+  EXPECT_EQ(str(rb.rows[0][2]), "completed");
+  EXPECT_EQ(num(ra.rows[0][0]), num(rb.rows[0][0]));
+  EXPECT_EQ(num(ra.rows[0][1]), num(rb.rows[0][1]));
   fs::remove_all(dir);
 }

@@ -65,6 +65,11 @@ TEST(Units, PrefixesAndSpellings) {
   expect_si("1 kg\xC2\xB7m^-1\xC2\xB7s^-2", k::pressure, 1.0);  // middle dot
   expect_si("7 N/mm^2", k::pressure, 7e6);           // 1 N/mm² = 1 MPa
   expect_si("2 kJ/m", k::energy_per_length, 2000.0);
+  // Wall-clock durations (checkpoint intervals): 1 min = 60 s, 1 h = 3600 s;
+  // "ms" stays the millisecond, not a metre-second.
+  expect_si("10 min", k::time, 600.0);
+  expect_si("1.5 h", k::time, 5400.0);
+  expect_si("250 ms", k::time, 0.25);
 }
 
 TEST(Units, PlainNumbers) {
