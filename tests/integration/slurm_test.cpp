@@ -28,6 +28,7 @@
 #include <thread>
 
 #include <sqlite3.h>
+#include <yaml-cpp/yaml.h>
 
 #include "db/store.h"
 #include "study/executor.h"
@@ -531,4 +532,56 @@ TEST(Slurm, TimeLimitsAndJobCommentsAreReadWithoutACluster) {
   ASSERT_NE(whipple::study::slurm_find(q, "10_1"), nullptr);
   EXPECT_EQ(whipple::study::slurm_find(q, "10_1")->state, "CANCELLED");
   EXPECT_EQ(whipple::study::slurm_find(q, "8_3"), nullptr);
+}
+
+TEST(Slurm, ARunNearItsTimeLimitCheckpointsRequeuesItselfAndContinues) {
+  START_CLUSTER(c);
+  // One run of over a minute (default resolution, a Courant number of
+  // 0.0008) under a time limit of one minute: SLURM's warning
+  // (--signal=B:USR1@15) comes before the limit, the run writes a
+  // checkpoint and stops, its job requeues itself and continues from the
+  // checkpoint, the same job id, until the run completes. SLURM holds a
+  // requeued job back for a while (BeginTime); the test lets it start at once.
+  const fs::path study = c.study("requeue", "study:\n"
+                                            "  name: requeue\n"
+                                            "  scenario: " + kScenario + "\n"
+                                            "  resolution: default\n"
+                                            "  max_attempts: 1\n"
+                                            "  run_time_limit: 1 min\n"
+                                            "  run_checkpoint_every: 5 s\n"
+                                            "  set: {time.end: 3 us, time.courant: 0.0008}\n"
+                                            "  series:\n"
+                                            "    - name: threat\n"
+                                            "      wall_type: none\n"
+                                            "      projectile_mass: 0.11 g/cm\n"
+                                            "      shield_thickness: 0.5 mm\n"
+                                            "      sweep: {variable: velocity, values: [3 km/s]}\n");
+  const fs::path log = c.dir() / "run.log";
+  const pid_t pid = spawn_whipple("run " + q(study.string()) + " --db " + q(c.db()) + " --executor slurm", log);
+  int releases = 0;
+  const bool ended = wait_for([&] {
+    const Result held = sh("squeue -h -t pending -o '%i %r'");
+    std::istringstream lines(held.out);
+    for (std::string id, reason; lines >> id >> reason;)
+      if (reason == "BeginTime" && sh("scontrol update jobid=" + id + " starttime=now").status == 0) ++releases;
+    return waitpid(pid, nullptr, WNOHANG) == pid;
+  }, 400);
+  ASSERT_TRUE(ended) << slurp(log) << c.logs();
+  Store s = Store::open(c.db(), OpenMode::ReadOnly);
+  const auto r = s.query("SELECT state, attempts, run_dir, executor_handle, message FROM runs");
+  ASSERT_EQ(r.rows.size(), 1u);
+  EXPECT_EQ(str(r.rows[0][0]), "completed") << str(r.rows[0][4]) << slurp(log);
+  EXPECT_EQ(num(r.rows[0][1]), 0.0);  // no failed attempt: the requeues are one attempt
+  const fs::path run_dir = str(r.rows[0][2]);
+  const std::string sim_log = slurp(run_dir / "simulate.log");
+  EXPECT_NE(sim_log.find("requeued after a checkpoint at the time-limit warning"), std::string::npos) << sim_log;
+  EXPECT_GE(releases, 1);
+  const YAML::Node result = YAML::LoadFile((run_dir / "result.json").string());
+  EXPECT_GT(result["checkpoints"]["resumed_from_time_s"].as<double>(), 0.0);
+  EXPECT_EQ(result["status"].as<std::string>(), "completed");
+  EXPECT_FALSE(fs::exists(run_dir / "checkpoint.bin"));
+  // One job id throughout, restarted by SLURM.
+  const std::string job = str(r.rows[0][3]).substr(6);
+  EXPECT_NE(sh("scontrol show job " + job).out.find("Restarts="), std::string::npos);
+  EXPECT_EQ(sh("scontrol show job " + job).out.find("Restarts=0"), std::string::npos);
 }
