@@ -68,6 +68,7 @@ void Simulation::evaluate_rates_with(const std::vector<double>* switch_state) {
 
   t0 = Clock::now();
   forces_.evaluate(ps_, grid_, model_.interactions, settings_.viscosity, rates_, switch_state);
+  limit_failed_expansion(ps_, model_, rates_);
   pair_interactions_ += forces_.last_pair_count();
   particle_evaluations_ += ps_.size();
   timings_.pairs += seconds_since(t0);

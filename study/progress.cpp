@@ -42,18 +42,20 @@ std::string format_duration(double s) {
   return buf;
 }
 
-std::string ProgressObserver::report(double time, double end_time, long steps, double wall) {
+std::string ProgressObserver::report(double time, double end_time, long steps, double wall, double time0,
+                                     long steps0) {
   const double fraction = end_time > 0 ? std::min(1.0, time / end_time) : 0.0;
   std::string text = "t = " + format_sim_time(time) + " / " + format_sim_time(end_time);
   char buf[160];
   std::snprintf(buf, sizeof buf, " (%.0f%%), step %ld", 100 * fraction, steps);
   text += buf;
-  if (wall > 0 && steps > 0) {
-    std::snprintf(buf, sizeof buf, ", %.0f steps/s", steps / wall);
+  if (wall > 0 && steps > steps0) {
+    std::snprintf(buf, sizeof buf, ", %.0f steps/s", (steps - steps0) / wall);
     text += buf;
   }
   // Simulated time advances at a roughly steady rate once the step settles.
-  if (fraction > 0 && fraction < 1) text += ", ETA " + format_duration(wall * (1 - fraction) / fraction);
+  const double done = end_time > time0 ? (std::min(time, end_time) - time0) / (end_time - time0) : 0.0;
+  if (done > 0 && done < 1) text += ", ETA " + format_duration(wall * (1 - done) / done);
   return text;
 }
 
@@ -63,7 +65,17 @@ ProgressObserver::ProgressObserver(std::FILE* out, Mode mode, double min_interva
 void ProgressObserver::on_start(const solver::Simulation& sim) {
   start_ = last_print_ = std::chrono::steady_clock::now();
   next_tenth_ = 1;
+  time0_ = 0;
+  steps0_ = 0;
   if (mode_ == Mode::Terminal) print(sim, true);
+}
+
+void ProgressObserver::on_resume(const solver::Simulation& sim) {
+  on_start(sim);
+  time0_ = sim.time();
+  steps0_ = sim.step_count();
+  const double end = sim.settings().end_time;
+  while (end > 0 && next_tenth_ <= 10 && sim.time() >= end * next_tenth_ / 10.0) ++next_tenth_;
 }
 
 void ProgressObserver::print(const solver::Simulation& sim, bool force) {
@@ -73,10 +85,10 @@ void ProgressObserver::print(const solver::Simulation& sim, bool force) {
   if (mode_ == Mode::Terminal) {
     if (!force && seconds_between(last_print_, now) < min_interval_) return;
     // \x1b[K clears what a longer previous line left behind.
-    std::fprintf(out_, "\r%s\x1b[K", (report(sim.time(), end, sim.step_count(), wall) + step_text(sim)).c_str());
+    std::fprintf(out_, "\r%s\x1b[K", (report(sim.time(), end, sim.step_count(), wall, time0_, steps0_) + step_text(sim)).c_str());
     line_open_ = true;
   } else {
-    std::fprintf(out_, "%s\n", (report(sim.time(), end, sim.step_count(), wall) + step_text(sim)).c_str());
+    std::fprintf(out_, "%s\n", (report(sim.time(), end, sim.step_count(), wall, time0_, steps0_) + step_text(sim)).c_str());
   }
   std::fflush(out_);
   last_print_ = now;

@@ -248,6 +248,15 @@ void update_strength_and_failure(ParticleSet& ps, const Model& model, const Deri
   }
 }
 
+void limit_failed_expansion(const ParticleSet& ps, const Model& model, Derivatives& d) {
+  const std::size_t n = ps.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(ps.flags[i] & kFailed) || d.drho[i] >= 0.0) continue;
+    if (ps.rho[i] <= model.materials[ps.material[i]].eos.rho0) d.drho[i] = 0.0;
+  }
+}
+
 double signal_speed(const ParticleSet& ps, const Model& model, std::size_t i) {
   const Material& mat = model.materials[ps.material[i]];
   const double c = ps.c[i];

@@ -28,6 +28,14 @@ void update_eos(ParticleSet& ps, const Model& model);
 // std::invalid_argument for a composite ply whose angle is not 0° or 90°.
 void stress_rates(const ParticleSet& ps, const Model& model, const Derivatives& d, StressRates& out);
 
+// Fractured material opens as voids, not as stretched solid: a failed
+// particle (kFailed) at or below its reference density ρ0 is not expanded,
+// dρ/dt = max(dρ/dt, 0) (it can still be compressed, and above ρ0 it expands
+// freely back to ρ0). Its pressure there is max(P, 0) = 0 anyway; what the
+// rule keeps bounded is its volume m/ρ in its neighbours' sums (docs/
+// assumptions.md "Contact and failed material").
+void limit_failed_expansion(const ParticleSet& ps, const Model& model, Derivatives& d);
+
 // Effective deviatoric strain rate sqrt(2/3 ė':ė') of a plane-strain velocity
 // gradient (ε̇_zz = 0).
 double effective_strain_rate(double Lxx, double Lxy, double Lyx, double Lyy);

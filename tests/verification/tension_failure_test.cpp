@@ -106,3 +106,50 @@ TEST(TensionFailure, PlateFailsWhereJohnsonCookSaysAndThenCarriesNoTension) {
   ASSERT_GT(t_first_failure, 0.0) << "the plate never failed";
   EXPECT_NEAR(t_first_failure, t_ref, 0.05 * t_ref);
 }
+
+// Fractured material opens as voids, not as stretched solid
+// (limit_failed_expansion, docs/assumptions.md "Contact and failed
+// material"): a fully failed plate in a homogeneous stretch v = ε̇ y flies
+// apart ballistically (no tension, no viscosity between receding pairs) and
+// keeps ρ0, where the continuity sum alone would follow ρ0 L0/L; squeezed by
+// the same field reversed, its density rises as ρ0 L0/L like any material
+// (checked in the interior before the free surfaces' release arrives).
+TEST(TensionFailure, AFailedPlateOpensAsVoidsAndIsStillCompressed) {
+  const auto al = test_support::paper_aluminium();
+  const double dx = 0.05e-3, width = 4 * dx;
+  for (const double sign : {+1.0, -1.0}) {
+    ScenarioSpec spec;
+    spec.materials = {al};
+    spec.spacing = dx;
+    spec.bodies = {test_support::block("plate", 0, width, -kHalfLength, kHalfLength)};
+    spec.settings.geometry = {true, 0.0, width};
+    auto built = build_scenario(spec);
+    for (std::size_t i = 0; i < built.particles.size(); ++i) {
+      built.particles.vy[i] = sign * kGripSpeed * built.particles.y[i] / kHalfLength;
+      built.particles.flags[i] |= kFailed;
+      built.particles.damage[i] = 1.0;
+    }
+    Simulation sim(std::move(built.model), std::move(built.particles), spec.settings);
+    const double py0 = sim.totals().momentum_y;
+    // 50 ns: the release from the free surfaces (c0 ≈ 5.3 km/s) has not yet
+    // reached |y| < 0.3 mm, where the field is still the homogeneous one.
+    const double t_end = 50e-9;
+    while (sim.time() < t_end) sim.step();
+    const auto& ps = sim.particles();
+    const double L_ratio = 1.0 + sign * kGripSpeed * sim.time() / kHalfLength;
+    int interior = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      if (std::abs(ps.y0[i]) > 0.3 * kHalfLength) continue;  // away from the free surfaces
+      ++interior;
+      if (sign > 0) {
+        EXPECT_EQ(ps.rho[i], al.eos.rho0) << "a failed particle was stretched";
+      } else {
+        // ρ0 L0/L: about 0.5 % above ρ0; to a tenth of that change.
+        EXPECT_NEAR(ps.rho[i], al.eos.rho0 / L_ratio, 0.1 * (al.eos.rho0 / L_ratio - al.eos.rho0))
+            << "squeezed: ρ0 L0/L";
+      }
+    }
+    EXPECT_EQ(interior, 48);  // 4 columns × 12 rows of 0.05 mm in |y| < 0.3 mm
+    EXPECT_NEAR(sim.totals().momentum_y, py0, 1e-12 * al.eos.rho0 * kGripSpeed * width * kHalfLength);
+  }
+}
