@@ -55,11 +55,15 @@ class SearchPlan final : public DrivePlan {
   std::string refresh(db::Store& store, std::size_t i) override {
     DriveItem& it = items[i];
     it.runs = store.runs_of_series(it.rec.id);
-    const SeriesProgress p = derive_progress(it.rec, it.runs);
+    const SeriesProgress p = derive_progress(it.rec, it.runs, same_wall_guide(store, it.rec));
     progress_[i] = p;
     it.wanted = p.next;
     it.state = p.state;
     it.terminal = p.terminal();
+    // A finished series may be what later series on its wall wait for.
+    if (it.terminal)
+      for (auto& other : items)
+        if (!other.terminal && &other != &it) other.dirty = true;
     // Pending rows no longer needed (none in a plain search; kept honest).
     if (p.terminal())
       for (const auto& r : it.runs)

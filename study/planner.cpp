@@ -52,7 +52,7 @@ db::SeriesRecord to_record(const StudySpec& study, const SeriesSpec& s, int ordi
   in << "{\"scenario\": \"" << study.scenario << "\", \"set\": [";
   const auto ov = run_overrides(s, NAN);
   for (std::size_t i = 0; i < ov.size(); ++i) in << (i ? ", " : "") << '"' << ov[i] << '"';
-  in << "]}";
+  in << "], \"search_method\": \"" << study.search_method << "\"}";
   r.inputs_json = in.str();
   return r;
 }
@@ -96,7 +96,112 @@ SearchSettings search_settings(const db::SeriesRecord& r) {
   s.tolerance = r.tolerance;
   const auto v = series_variable(r);
   s.failure_side = v ? variable_info(*v).failure_side : FailureSide::Above;
+  // Series stored before the option existed searched by bisection, and go on so.
+  s.guided = false;
+  try {
+    const YAML::Node n = YAML::Load(r.inputs_json);
+    s.guided = n["search_method"] && n["search_method"].as<std::string>("") == "guided";
+  } catch (const YAML::Exception&) {
+  }
+  // A wall-thickness search changes the wall itself: its runs share no wall's load.
+  if (v && *v == Variable::WallThickness) s.guided = false;
   return s;
+}
+
+namespace {
+// The wall's identity with or without its thickness.
+std::string wall_text(const db::SeriesRecord& r, bool with_thickness) {
+  const auto v = series_variable(r);
+  if (r.wall_type == "none" || !r.wall_thickness_m || (v && *v == Variable::WallThickness)) return "";
+  const StoredInputs in = stored_inputs(r);
+  std::ostringstream o;
+  o.precision(17);
+  o << r.wall_type << '|';
+  if (with_thickness) o << *r.wall_thickness_m;
+  o << '|' << r.resolution << '|' << r.sp_is_failure << '|' << in.scenario;
+  for (const auto& [k, val] : in.spec.extra_set) o << '|' << k << '=' << val;
+  return o.str();
+}
+}  // namespace
+
+std::string wall_identity(const db::SeriesRecord& r) { return wall_text(r, true); }
+std::string wall_family(const db::SeriesRecord& r) { return wall_text(r, false); }
+
+std::vector<Observation> outcome_observations(const db::SeriesRecord& series,
+                                              const std::vector<db::RunRecord>& runs) {
+  std::vector<Observation> obs;
+  for (const auto& r : runs)
+    if (r.state == "completed" && !r.outcome.empty())
+      obs.push_back({r.value, db::counts_as_failure(series, r.outcome), r.e_max, r.i_max});
+  return obs;
+}
+
+double interpolate_limit_load(const std::vector<std::pair<double, double>>& by_thickness, double thickness) {
+  std::vector<std::pair<double, double>> p = by_thickness;
+  std::sort(p.begin(), p.end(), [&](const auto& x, const auto& y) {
+    return std::abs(x.first - thickness) < std::abs(y.first - thickness);
+  });
+  if (p.size() == 1 || p[0].first == p[1].first) return p[0].second * thickness / p[0].first;
+  const auto& [h0, e0] = p[0];
+  const auto& [h1, e1] = p[1];
+  return e0 + (e1 - e0) * (thickness - h0) / (h1 - h0);
+}
+
+namespace {
+bool series_terminal(const db::SeriesRecord& s) { return s.state != "pending" && s.state != "searching"; }
+}  // namespace
+
+SeriesGuide same_wall_guide(db::Store& store, const db::SeriesRecord& series) {
+  SeriesGuide out;
+  const std::string wall = wall_identity(series), family = wall_family(series);
+  if (wall.empty() || !search_settings(series).guided) return out;
+  // What guides a series is fixed by the study, not by the order in which
+  // runs happen to finish: finished series of other studies, and the
+  // series of this study that come before it in the study file on the same
+  // wall (or the same wall at another thickness). It waits for those to
+  // finish before it places a value inside its bracket; the first series of
+  // a wall waits for none.
+  std::vector<Observation> pool = outcome_observations(series, store.runs_of_series(series.id));
+  bool others = false;
+  std::map<double, std::vector<Observation>> other_thickness;
+  for (const auto& study : store.studies())
+    for (const auto& s : store.series_of_study(study.id)) {
+      if (s.id == series.id) continue;
+      const bool same = wall_identity(s) == wall, kin = !same && wall_family(s) == family;
+      if (!same && !kin) continue;
+      const bool before = s.study_id == series.study_id && s.ordinal < series.ordinal;
+      if (s.study_id == series.study_id && !before) continue;
+      if (!series_terminal(s)) {
+        if (before) out.waiting_for = s.key;
+        continue;
+      }
+      const auto obs = outcome_observations(s, store.runs_of_series(s.id));
+      if (same) {
+        pool.insert(pool.end(), obs.begin(), obs.end());
+        others = others || !obs.empty();
+      } else {
+        auto& v = other_thickness[*s.wall_thickness_m];
+        v.insert(v.end(), obs.begin(), obs.end());
+      }
+    }
+  if (!out.waiting_for.empty()) return out;
+  // The series' own runs alone say nothing bisection does not know.
+  if (others) {
+    out.guide = load_guide(pool);
+    return out;
+  }
+  // Else Ê_max,b of the same wall at other thicknesses, interpolated in
+  // thickness (through zero from a single one): an estimate, which the
+  // search's guard makes safe to use.
+  std::vector<std::pair<double, double>> known;
+  for (const auto& [h, obs] : other_thickness) {
+    const MetricAtLimit e = metric_at_limit(obs, db::Metric::EMax);
+    if (e.separates()) known.emplace_back(h, *e.value);
+  }
+  if (known.empty()) return out;
+  const double target = interpolate_limit_load(known, *series.wall_thickness_m);
+  if (target > 0) out.guide = LoadGuide{db::Metric::EMax, target};
+  return out;
 }
 
 std::vector<double> sweep_values(const db::SeriesRecord& r) {
@@ -109,7 +214,9 @@ std::vector<double> sweep_values(const db::SeriesRecord& r) {
   return out;
 }
 
-SeriesProgress derive_progress(const db::SeriesRecord& series, const std::vector<db::RunRecord>& runs) {
+SeriesProgress derive_progress(const db::SeriesRecord& series, const std::vector<db::RunRecord>& runs,
+                               const SeriesGuide& guidance) {
+  const std::optional<LoadGuide>& guide = guidance.guide;
   SeriesProgress p;
   std::vector<Observation> obs;
   bool missing_outcome = false;
@@ -137,7 +244,22 @@ SeriesProgress derive_progress(const db::SeriesRecord& series, const std::vector
   }
   const auto var = series_variable(series);
   SearchStatus st = series.kind == "sweep" ? derive_sweep(sweep_values(series), obs)
-                                           : derive_search(search_settings(series), obs);
+                                           : derive_search(search_settings(series), obs, guide);
+  // A guided value depends on other series' runs, which may have completed
+  // since it was proposed: a series with a run in flight keeps wanting that
+  // value (after a kill too), so what it asked for is what it runs.
+  bool waiting = false;
+  if (series.kind == "threshold" && st.state == SearchState::Searching && st.next.size() == 1) {
+    std::vector<double> flying;
+    for (const auto& r : runs)
+      if (r.state == "running" || r.state == "pending") flying.push_back(r.value);
+    if (!flying.empty()) {
+      st.next = flying;
+    } else if (!guidance.waiting_for.empty() && st.safe && st.fail) {
+      st.next.clear();  // the bracket's ends are run; inside it, the series waits
+      waiting = true;
+    }
+  }
   p.safe = st.safe;
   p.fail = st.fail;
   p.threshold = st.threshold;
@@ -174,6 +296,7 @@ SeriesProgress derive_progress(const db::SeriesRecord& series, const std::vector
         if (series.kind == "threshold") next.clear();
       } else {
         p.state = runs.empty() ? "pending" : "searching";
+        if (waiting) p.message = "waiting for " + guidance.waiting_for + " (its Ê_max,b guides this search)";
       }
       break;
     case SearchState::Converged: p.state = series.kind == "sweep" ? "done" : "converged"; break;

@@ -39,8 +39,32 @@ struct SeriesProgress {
   int completed = 0, running = 0, failed = 0, pending = 0;
   bool terminal() const { return state != "pending" && state != "searching"; }
 };
+// What guides a series' search: a load guide, or the series of the same
+// study it waits for before it places a value inside its bracket.
+struct SeriesGuide {
+  std::optional<LoadGuide> guide;
+  std::string waiting_for;  // a series key; "" when not waiting
+};
 // `failed` runs have used up their attempts; `max_attempts` is for messages.
-SeriesProgress derive_progress(const db::SeriesRecord& series, const std::vector<db::RunRecord>& runs);
+SeriesProgress derive_progress(const db::SeriesRecord& series, const std::vector<db::RunRecord>& runs,
+                               const SeriesGuide& guidance = {});
+
+// The wall a series' runs load (type, thickness, preset, SP rule, scenario,
+// extra settings); "" for debris only and wall-thickness searches.
+std::string wall_identity(const db::SeriesRecord& r);
+// The same without the thickness: the walls whose Ê_max,b at other
+// thicknesses can be interpolated to this one.
+std::string wall_family(const db::SeriesRecord& r);
+// Ê_max,b at `thickness` from (thickness, Ê_max,b) pairs: linear through the
+// two nearest, or proportional to the thickness from a single one.
+double interpolate_limit_load(const std::vector<std::pair<double, double>>& by_thickness, double thickness);
+// The load guide of a guided series (docs/studies.md "Fewer runs per limit"):
+// from the finished series on the same wall of other studies in the store
+// and the earlier series of its own study (it waits for those to finish),
+// its own runs included; none when no such series has a run with an
+// outcome, or no metric separates them (then Ê_max,b of the same wall at
+// other thicknesses, interpolated, when known).
+SeriesGuide same_wall_guide(db::Store& store, const db::SeriesRecord& series);
 void apply_progress(db::SeriesRecord& r, const SeriesProgress& p);
 
 // Estimated seconds of one run per resolution preset, on one core. Coarse:

@@ -550,7 +550,7 @@ StudySpec parse_study(const std::string& text, const std::string& file, const st
   check_keys(c, root, "the document", {"study"});
   const YAML::Node st = require_map(c, root["study"], "the study");
   check_keys(c, st, "`study`",
-             {"name", "description", "scenario", "resolution", "sp_counts_as_failure",
+             {"name", "description", "scenario", "resolution", "sp_counts_as_failure", "search_method",
               "max_attempts", "run_time_limit", "run_checkpoint_every", "set", "series"});
 
   StudySpec spec;
@@ -561,6 +561,11 @@ StudySpec parse_study(const std::string& text, const std::string& file, const st
   if (st["description"]) spec.description = scalar(c, st["description"], "a description");
   if (st["resolution"]) spec.resolution = resolution(c, st["resolution"]);
   if (st["sp_counts_as_failure"]) spec.sp_is_failure = boolean(c, st["sp_counts_as_failure"], "sp_counts_as_failure");
+  if (st["search_method"]) {
+    spec.search_method = scalar(c, st["search_method"], "a search method");
+    if (spec.search_method != "guided" && spec.search_method != "bisection")
+      c.fail(st["search_method"], "expected a search method (guided or bisection), got `" + spec.search_method + "`");
+  }
   const RunLimits limits = read_run_limits(c, st);
   spec.max_attempts = limits.max_attempts;
   spec.run_time_limit_s = limits.run_time_limit_s;
@@ -606,6 +611,9 @@ StudySpec parse_study(const std::string& text, const std::string& file, const st
   std::ostringstream canon;
   canon << "whipple-study-v1\n" << spec.name << '\n' << spec.sp_is_failure << '\n'
         << spec.max_attempts << '\n' << spec.run_time_limit_s << '\n';
+  // Only a non-default method enters the hash, so studies hashed before the
+  // option existed keep their hash.
+  if (spec.search_method != "guided") canon << "search_method " << spec.search_method << '\n';
   for (const auto& s : spec.series) canon << s.key << '\n' << identity(s) << '\n';
   canon << "scenario\n" << scenario_text;
   spec.hash = sha256_hex(canon.str());

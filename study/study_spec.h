@@ -86,6 +86,9 @@ struct StudySpec {
   std::string scenario;      // scenario template, resolved path
   std::string resolution = "default";
   bool sp_is_failure = false;
+  // guided: place values by the loads of runs on the same wall when known
+  // (docs/studies.md "Fewer runs per limit"); bisection: midpoints only.
+  std::string search_method = "guided";
   int max_attempts = 3;
   double run_time_limit_s = 0;  // 0: none
   // Wall clock between a run's checkpoints (not in the hash: it changes no result).

@@ -27,7 +27,43 @@ bool seen(const std::vector<Observation>& done, double v) {
 }
 }  // namespace
 
-SearchStatus derive_search(const SearchSettings& s, const std::vector<Observation>& done) {
+std::optional<double> guided_point(double a, double b, double load_a, double load_b, double target,
+                                   double tolerance, double sign) {
+  if (!(load_a > 0) || !(load_b > load_a) || !(target > load_a) || !(target < load_b)) return std::nullopt;
+  const double xa = sign * a, xb = sign * b;
+  if (!(xa > 0) || !(xb > 0)) return std::nullopt;
+  // L = c x^k through both ends: x* = xa (target / La)^(1/k).
+  const double k = std::log(load_b / load_a) / std::log(xb / xa);
+  if (!std::isfinite(k) || k == 0) return std::nullopt;
+  const double limit = sign * xa * std::pow(target / load_a, 1.0 / k);
+  if (!std::isfinite(limit)) return std::nullopt;
+  // Not on the predicted limit itself (a run there leaves it at the end of
+  // the new bracket, for bisection to creep up to) but just across it, on
+  // the side that leaves the smaller bracket: P expected when the limit is
+  // in the lower half, NP in the upper; the run after, from the other side,
+  // then closes a bracket of 0.9 t around it.
+  const double u = limit < 0.5 * (a + b) ? limit + 0.45 * tolerance : limit - 0.45 * tolerance;
+  // The guard: bisection closes a bracket of width W in R = ceil(log2(W/t))
+  // runs; a point that leaves at most t·2^(R−1) on either side keeps that.
+  const double width = b - a;
+  const int R = static_cast<int>(std::ceil(std::log2(width / tolerance) - 1e-12));
+  // (A hair inside t·2^(R−1), so that rounding never leaves a bracket just
+  // over a power-of-two multiple of the tolerance.)
+  const double half_budget = tolerance * std::ldexp(1.0, R - 1) * (1 - 1e-9);
+  const double lo = a + std::max(0.0, width - half_budget), hi = a + std::min(width, half_budget);
+  return std::clamp(u, lo, hi);
+}
+
+std::optional<LoadGuide> load_guide(const std::vector<Observation>& same_wall) {
+  for (db::Metric m : {db::Metric::EMax, db::Metric::IMax}) {
+    const MetricAtLimit sep = metric_at_limit(same_wall, m);
+    if (sep.value && !sep.overlap) return LoadGuide{m, *sep.value};
+  }
+  return std::nullopt;
+}
+
+SearchStatus derive_search(const SearchSettings& s, const std::vector<Observation>& done,
+                           const std::optional<LoadGuide>& guide) {
   SearchStatus out;
   // Work in u = ±x so that failure always lies at large u; map back at the end.
   const double sign = s.failure_side == FailureSide::Above ? 1.0 : -1.0;
@@ -75,7 +111,19 @@ SearchStatus derive_search(const SearchSettings& s, const std::vector<Observatio
       out.threshold_uncertainty = 0.5 * width;
       return out;
     }
-    out.next.push_back(to_x(mid));
+    double next = mid;
+    if (guide && s.guided) {
+      auto load_at = [&](double u) -> std::optional<double> {
+        for (const Observation& o : done)
+          if (sign * o.value == u) return guide->metric == db::Metric::EMax ? o.e_max : o.i_max;
+        return std::nullopt;
+      };
+      const auto la = load_at(*a), lb = load_at(*b);
+      if (la && lb)
+        if (const auto g = guided_point(*a, *b, *la, *lb, guide->target, s.tolerance, sign))
+          if (*g > *a && *g < *b) next = *g;
+    }
+    out.next.push_back(to_x(next));
     return out;
   }
   const double span = u_max - u_min;

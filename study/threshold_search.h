@@ -11,6 +11,16 @@
 // smallest failing value among all runs are the bracket. When the first
 // bracket does not straddle the limit it is widened, doubling its span each
 // step, up to the study's bounds.
+//
+// Load-guided placement (docs/studies.md "Fewer runs per limit"): when the
+// wall's load at failure is known from other runs on the same wall (a
+// LoadGuide: Ê_max,b or Î_max,b, which are properties of the wall), the next
+// value inside the bracket is where the bracketing runs' loads, interpolated
+// as a power law L = c x^k through them (exact for Ê ∝ V² m′ / H_d),
+// reach it. The guard keeps the point where either outcome leaves a bracket
+// that bisection closes in one run fewer than the present one, so the search
+// never takes more runs than bisection from the same bracket, and takes
+// fewer whenever the guide puts the point close to the limit.
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,6 +38,13 @@ struct SearchSettings {
   double bound_lo = 0, bound_hi = 0;  // widening stays inside; bound_lo <= lo, hi <= bound_hi
   double tolerance = 0;               // stop when the bracket is no wider than this
   FailureSide failure_side = FailureSide::Above;
+  bool guided = true;                 // use a LoadGuide when given; false: plain bisection
+};
+
+// The load at which the wall fails, estimated from runs on the same wall.
+struct LoadGuide {
+  db::Metric metric = db::Metric::EMax;
+  double target = 0;  // J/m² (Ê) or N s/m² (Î)
 };
 
 // One completed run. `failure` is P (and SP when the study says SP counts).
@@ -49,7 +66,19 @@ struct SearchStatus {
   std::string message;                    // why, for no limit in range / inconsistent
 };
 
-SearchStatus derive_search(const SearchSettings& s, const std::vector<Observation>& done);
+SearchStatus derive_search(const SearchSettings& s, const std::vector<Observation>& done,
+                           const std::optional<LoadGuide>& guide = std::nullopt);
+
+// The guide from completed runs with outcomes on one wall (any series): Ê's
+// midpoint where Ê separates their P and NP, else Î's where Î does, else none.
+std::optional<LoadGuide> load_guide(const std::vector<Observation>& same_wall);
+
+// Where the guide puts the next value inside the bracket (a, b) of the
+// failure-increasing coordinate u, given the loads there, clamped by the
+// bisection-budget guard; nullopt when the loads cannot place it (missing,
+// not increasing, or the target outside them). x = sign·u is the variable.
+std::optional<double> guided_point(double a, double b, double load_a, double load_b, double target,
+                                   double tolerance, double sign);
 
 // A metric at the limit (Ê_max,b, Î_max,b): the midpoint between the smallest
 // value of the failing runs and the largest of the safe runs, with half the

@@ -246,8 +246,11 @@ TEST(StudyRun, StatusAndQueryWhileTheStudyWritesNeverFindTheDatabaseLocked) {
 }
 
 TEST(StudyRun, FailedAttemptsAreRetriedAndExhaustedOnesFailTheSeriesNotTheStudy) {
-  Scratch ok("retry"), bad("fail");
-  // First attempt of every run fails, max_attempts 3: same thresholds, one failure each.
+  Scratch clean("clean"), ok("retry"), bad("fail");
+  // First attempt of every run fails, max_attempts 3: the same runs and
+  // thresholds as the study without failures, one failed attempt each.
+  ASSERT_EQ(cli(clean, {"run", kStudy, "--db", clean.db(), "--jobs", "2", "--executor", "fake", "--quiet"},
+                {"WHIPPLE_FAKE_SECONDS=0.002"}).status, 0);
   const Result r1 = cli(ok, {"run", kStudy, "--db", ok.db(), "--jobs", "2", "--executor", "fake", "--quiet"},
                             {"WHIPPLE_FAKE_SECONDS=0.002", "WHIPPLE_FAKE_FAIL_ATTEMPTS=1"});
   ASSERT_EQ(r1.status, 0) << r1.out << r1.err;
@@ -256,7 +259,12 @@ TEST(StudyRun, FailedAttemptsAreRetriedAndExhaustedOnesFailTheSeriesNotTheStudy)
     const auto t = st.query("SELECT min(attempts), max(attempts), count(*) FROM runs WHERE state = 'completed'");
     EXPECT_EQ(num(t.rows[0][0]), 1.0);
     EXPECT_EQ(num(t.rows[0][1]), 1.0);
-    EXPECT_EQ(num(t.rows[0][2]), 44.0);  // as without failures (plan: 38 expected + widening)
+    Store cs = Store::open(clean.db(), OpenMode::ReadOnly);
+    const auto c = cs.query("SELECT count(*) FROM runs WHERE state = 'completed'");
+    EXPECT_EQ(num(t.rows[0][2]), num(c.rows[0][0]));
+    // The guided searches wait for their wall's earlier series, so what they
+    // run does not hang on which run finished first: the same results.
+    EXPECT_EQ(results(ok.db()), results(clean.db()));
   }
   // Every attempt fails: each series stops as failed, the study runs to its end, exit 1.
   const Result r2 = cli(bad, {"run", kStudy, "--db", bad.db(), "--jobs", "2", "--executor", "fake", "--quiet"},
@@ -326,7 +334,12 @@ TEST(StudyRun, QueryFormatsAndReadOnlySql) {
   EXPECT_EQ(del.status, 2);
   EXPECT_NE(del.err.find("read-only"), std::string::npos) << del.err;
   const Result cnt = cli(s, {"query", "--db", s.db(), "--sql", "SELECT count(*) AS n FROM runs", "--format", "csv"});
-  EXPECT_EQ(cnt.out, "n\n44\n");
+  {
+    Store st = Store::open(s.db(), OpenMode::ReadOnly);
+    const auto n_runs = static_cast<long long>(num(st.query("SELECT count(*) FROM runs").rows[0][0]));
+    EXPECT_GT(n_runs, 30);
+    EXPECT_EQ(cnt.out, "n\n" + std::to_string(n_runs) + "\n");
+  }
   const Result badcol = cli(s, {"query", "runs", "--db", s.db(), "--where", "colour=red"});
   EXPECT_EQ(badcol.status, 2);
   EXPECT_NE(badcol.err.find("unknown column `colour`"), std::string::npos);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "study/threshold_search.h"
 
@@ -188,4 +189,95 @@ TEST(ThresholdSearch, SweepRunsEachValueOnce) {
   EXPECT_EQ(st.next[1], 5000);
   EXPECT_EQ(derive_sweep(values, {{3000, false, {}, {}}, {4000, false, {}, {}}, {5000, false, {}, {}}}).state,
             SearchState::Converged);
+}
+
+// The load-guided search (threshold_search.h) on the fake executor's law,
+// Ê = k V² (velocity) or Ê = c / H_d (shield thickness): a run fails where
+// Ê reaches the wall's Ê_max,b. With the guide of another series on the
+// same wall (its Ê_max,b estimate, exact here or off by a factor), the
+// search must never take more runs than bisection for any limit in the
+// bracket, and with an exact guide it takes 29-34 % fewer on average over
+// the limits.
+namespace {
+struct GuidedCount {
+  int guided = 0, bisection = 0, worse = 0;
+  double max_error = 0;  // |found − true limit| / tolerance
+};
+
+GuidedCount count_guided(const SearchSettings& s, double (*load)(double), double guide_factor) {
+  GuidedCount c;
+  const int n = 97;
+  for (int i = 1; i < n; ++i) {
+    const double t = s.lo + (s.hi - s.lo) * i / n;  // the true limit
+    const double lb = load(t);
+    auto fails = [&](double x) { return load(x) >= lb; };
+    std::vector<Observation> runs;
+    SearchStatus st;
+    for (int guard = 0; guard < 100; ++guard) {
+      st = derive_search(s, runs, LoadGuide{whipple::db::Metric::EMax, guide_factor * lb});
+      if (st.state != SearchState::Searching) break;
+      for (double v : st.next) runs.push_back({v, fails(v), load(v), std::nullopt});
+    }
+    EXPECT_EQ(st.state, SearchState::Converged);
+    std::vector<Observation> plain;
+    SearchStatus sb;
+    for (int guard = 0; guard < 100; ++guard) {
+      sb = derive_search(s, plain);
+      if (sb.state != SearchState::Searching) break;
+      for (double v : sb.next) plain.push_back({v, fails(v), load(v), std::nullopt});
+    }
+    c.guided += static_cast<int>(runs.size());
+    c.bisection += static_cast<int>(plain.size());
+    c.worse += runs.size() > plain.size();
+    c.max_error = std::max(c.max_error, std::abs(*st.threshold - t) / s.tolerance);
+  }
+  return c;
+}
+double velocity_load(double v) { return 4.3e-2 * v * v; }
+double shield_load(double h) { return 700.0 / h; }
+}  // namespace
+
+TEST(ThresholdSearch, GuidedSearchNeverTakesMoreRunsThanBisection) {
+  const SearchSettings velocity{2000, 4000, 2000, 4000, 50, FailureSide::Above};
+  const SearchSettings shield{0.5e-3, 3e-3, 0.5e-3, 3e-3, 0.05e-3, FailureSide::Below};
+  for (double f : {0.5, 0.8, 0.95, 0.99, 1.0, 1.01, 1.05, 1.25, 2.0}) {
+    const GuidedCount v = count_guided(velocity, velocity_load, f);
+    const GuidedCount h = count_guided(shield, shield_load, f);
+    EXPECT_EQ(v.worse, 0) << "guide × " << f;
+    EXPECT_EQ(h.worse, 0) << "guide × " << f;
+    // The limit is still found to half the tolerance: the bracket rule is bisection's.
+    EXPECT_LE(v.max_error, 0.5 + 1e-9);
+    EXPECT_LE(h.max_error, 0.5 + 1e-9);
+  }
+}
+
+TEST(ThresholdSearch, AnExactGuideSavesAtLeastThirtyPercentOfTheRuns) {
+  const SearchSettings velocity{2000, 4000, 2000, 4000, 50, FailureSide::Above};
+  const SearchSettings shield{0.5e-3, 3e-3, 0.5e-3, 3e-3, 0.05e-3, FailureSide::Below};
+  const GuidedCount v = count_guided(velocity, velocity_load, 1.0);
+  const GuidedCount h = count_guided(shield, shield_load, 1.0);
+  std::printf("runs over 96 limits: velocity %d guided / %d bisection, shield %d / %d\n", v.guided,
+              v.bisection, h.guided, h.bisection);
+  // Measured: 508 / 768 (34 % fewer) and 548 / 768 (29 % fewer). The guard
+  // costs the shield case more: its bracket is 50 tolerances (bisection's
+  // budget 64), so the first point may not come nearer than 0.9 mm of 2.5 mm
+  // to either end, and a limit near an end is then closed by bisection.
+  EXPECT_LE(v.guided, 0.7 * v.bisection);
+  EXPECT_LE(h.guided, 0.72 * h.bisection);
+}
+
+TEST(ThresholdSearch, GuideFromRunsIsTheSeparatingMetricsMidpoint) {
+  // Ê separates: its midpoint; Ê overlaps but Î separates: Î's; neither: none.
+  std::vector<Observation> runs = {{3000, false, 0.60e6, 400}, {3500, true, 0.80e6, 500}};
+  auto g = load_guide(runs);
+  ASSERT_TRUE(g);
+  EXPECT_EQ(g->metric, whipple::db::Metric::EMax);
+  EXPECT_DOUBLE_EQ(g->target, 0.70e6);
+  runs.push_back({3200, true, 0.55e6, 450});  // a failure below a safe Ê
+  g = load_guide(runs);
+  ASSERT_TRUE(g);
+  EXPECT_EQ(g->metric, whipple::db::Metric::IMax);
+  EXPECT_DOUBLE_EQ(g->target, 425.0);
+  runs.push_back({3100, true, 0.5e6, 300});
+  EXPECT_FALSE(load_guide(runs));
 }
