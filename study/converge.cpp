@@ -127,7 +127,10 @@ void print_summary(const CheckPlan& plan, std::ostream& out) {
 }  // namespace
 
 int converge_study(db::Store& store, const db::StudyRecord& study, const std::vector<std::int64_t>& series_ids,
-                   const StudyRunOptions& opt, std::ostream& out) {
+                   const StudyRunOptions& options, std::ostream& out) {
+  // Each checked series runs its two bracketing values at once.
+  const StudyRunOptions opt = with_default_split(
+      options, 2 * static_cast<int>(store.series_of_study(study.id).size()), usable_cores(), &out);
   const RunLimits limits = stored_run_limits(study.spec_text, study.spec_path);
   CheckPlan plan(opt, limits);
   select(store, study, series_ids, plan, out);

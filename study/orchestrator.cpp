@@ -1,5 +1,9 @@
 #include "study/orchestrator.h"
 
+#include <sched.h>
+
+#include <thread>
+
 #include <signal.h>
 #include <unistd.h>
 
@@ -203,12 +207,40 @@ std::unique_ptr<Executor> executor_for(const StudyRunOptions& opt, const db::Stu
   return make_executor(opt.executor, opt.jobs, opt.whipple_binary.empty() ? self_binary() : opt.whipple_binary, so);
 }
 
-int run_study(const StudySpec& spec, const StudyRunOptions& opt, std::ostream& out) {
+int usable_cores() {
+  cpu_set_t set;
+  if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+StudyRunOptions with_default_split(StudyRunOptions opt, int runs_at_once, int cores, std::ostream* out) {
+  if (opt.jobs > 0 && opt.threads_per_job > 0) return opt;
+  if (opt.executor == "slurm") {  // jobs are the cluster's; threads as asked, else 1
+    if (opt.threads_per_job == 0) opt.threads_per_job = 1;
+    return opt;
+  }
+  // Runs of different series are independent and scale perfectly, threads
+  // within one run less so: one job per series still searching, up to the
+  // cores, and the cores left over shared out as threads.
+  const int wanted = std::max(1, runs_at_once);
+  if (opt.jobs == 0)
+    opt.jobs = std::clamp(wanted, 1, std::max(1, cores / std::max(1, opt.threads_per_job)));
+  if (opt.threads_per_job == 0) opt.threads_per_job = std::max(1, cores / opt.jobs);
+  if (out && !opt.quiet)
+    *out << "  " << opt.jobs << " job(s) of " << opt.threads_per_job << " thread(s) on " << cores << " core(s) for "
+         << wanted << " series at a time (--jobs and --threads-per-job choose otherwise)\n";
+  return opt;
+}
+
+int run_study(const StudySpec& spec, const StudyRunOptions& options, std::ostream& out) {
   // No sbatch, or a controller that does not answer: refused before anything is written.
-  if (opt.executor == "slurm") slurm_preflight();
-  db::Store store = db::Store::open(opt.db_path, db::OpenMode::ReadWrite);
-  DbLock lock(opt.db_path, spec.name);
-  const db::StudyRecord study = register_study(store, spec, opt, out);
+  if (options.executor == "slurm") slurm_preflight();
+  db::Store store = db::Store::open(options.db_path, db::OpenMode::ReadWrite);
+  DbLock lock(options.db_path, spec.name);
+  const db::StudyRecord study = register_study(store, spec, options, out);
+  int active = 0;
+  for (const auto& s : store.series_of_study(study.id)) active += s.state == "pending" || s.state == "searching";
+  const StudyRunOptions opt = with_default_split(options, active, usable_cores(), &out);
   SearchPlan plan(spec, opt);
   add_series(store, spec, study, plan);
   std::unique_ptr<Executor> exec = executor_for(opt, study);

@@ -17,8 +17,8 @@ namespace whipple::study {
 
 struct StudyRunOptions {
   std::string db_path = "whipple.db";
-  int jobs = 1;
-  int threads_per_job = 1;
+  int jobs = 0;             // 0: chosen by with_default_split
+  int threads_per_job = 0;  // 0: chosen by with_default_split
   bool new_study = false;  // archive a study of the same name and start afresh
   std::string executor = "local";  // local | slurm | fake (testing only)
   std::string whipple_binary;      // the program whose `simulate` runs the cases
@@ -38,6 +38,13 @@ class StudyChangedError : public std::runtime_error {
 // 1 when a series failed, 130 when interrupted (SIGINT / SIGTERM). With
 // opt.converge, the resolution checks follow (converge_study) once every
 // series has ended; their status joins the study's.
+// The machine's cores this process may use.
+int usable_cores();
+// --jobs and --threads-per-job where the user left them out (0): one job per
+// series that can run at once, up to the cores, the rest as threads;
+// prints the choice on `out` (unless quiet). SLURM: threads 1 unless given.
+StudyRunOptions with_default_split(StudyRunOptions opt, int runs_at_once, int cores, std::ostream* out);
+
 int run_study(const StudySpec& spec, const StudyRunOptions& opt, std::ostream& out);
 
 // The directory that holds the run directories of a database.

@@ -177,8 +177,8 @@ namespace {
 struct StudyCli {
   std::string study_file;
   std::string db = "whipple.db";
-  int jobs = 1;
-  int threads_per_job = 1;
+  int jobs = 0;             // 0: one per series that can run, up to the cores
+  int threads_per_job = 0;  // 0: the cores left over
   bool new_study = false;
   std::string executor = "local";
   bool quiet = false;
@@ -310,9 +310,11 @@ void run_command(F&& f, int db_error_status = 1) {
 
 void add_common(CLI::App* cmd, StudyCli& o) {
   cmd->add_option("--db", o.db, "SQLite database of studies and runs (default: whipple.db)");
-  cmd->add_option("--jobs,-j", o.jobs, "Simulations at the same time (default 1)")
+  cmd->add_option("--jobs,-j", o.jobs,
+                  "Simulations at the same time (default: one per series that can run, up to the cores)")
       ->check(CLI::Range(1, 1024));
-  cmd->add_option("--threads-per-job", o.threads_per_job, "Threads of each simulation (default 1)")
+  cmd->add_option("--threads-per-job", o.threads_per_job,
+                  "Threads of each simulation (default: the cores left over, cores / jobs)")
       ->check(CLI::Range(1, 1024));
 }
 
@@ -336,7 +338,10 @@ void register_plan(CLI::App& app) {
         std::fprintf(stderr, "whipple: warning: %s; using default cost estimates\n", e.what());
       }
     }
-    print_plan(std::cout, spec, plan_study(spec, model), model, o->jobs, o->threads_per_job);
+    StudyRunOptions split = run_options(*o);
+    split.quiet = true;
+    split = with_default_split(split, static_cast<int>(spec.series.size()), usable_cores(), nullptr);
+    print_plan(std::cout, spec, plan_study(spec, model), model, split.jobs, split.threads_per_job);
   });
 }
 
