@@ -442,6 +442,7 @@ class SlurmExecutor final : public Executor {
         << "trap 'kill -TERM $run 2>/dev/null' TERM\n"
         << "wait $run; rc=$?\n"
         << "while kill -0 $run 2>/dev/null; do wait $run; rc=$?; done\n"
+        << "echo \"whipple: job.sh: simulate ended with status $rc\" >&2\n"
         << "if [ -n \"$requeue\" ] && [ -f checkpoint.bin ] && [ ! -f result.json ]; then\n"
         << "  echo \"whipple: requeued after a checkpoint at the time-limit warning\" >> simulate.log\n"
         << "  job=$SLURM_JOB_ID\n"

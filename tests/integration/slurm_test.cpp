@@ -541,7 +541,8 @@ TEST(Slurm, ARunNearItsTimeLimitCheckpointsRequeuesItselfAndContinues) {
   // (--signal=B:USR1@15) comes before the limit, the run writes a
   // checkpoint and stops, its job requeues itself and continues from the
   // checkpoint, the same job id, until the run completes. SLURM holds a
-  // requeued job back for a while (BeginTime); the test lets it start at once.
+  // requeued job back for a couple of minutes (BeginTime); the test lets it
+  // start after 5 s.
   const fs::path study = c.study("requeue", "study:\n"
                                             "  name: requeue\n"
                                             "  scenario: " + kScenario + "\n"
@@ -558,22 +559,41 @@ TEST(Slurm, ARunNearItsTimeLimitCheckpointsRequeuesItselfAndContinues) {
                                             "      sweep: {variable: velocity, values: [3 km/s]}\n");
   const fs::path log = c.dir() / "run.log";
   const pid_t pid = spawn_whipple("run " + q(study.string()) + " --db " + q(c.db()) + " --executor slurm", log);
+  // Not at once: a job started within a second or so of its requeue can
+  // meet its previous credential still being revoked ("Killing non-startable
+  // batch job: Job credential revoked", exit status 1), which SLURM's own
+  // hold-back avoids; 5 s of it are enough.
   int releases = 0;
+  std::map<std::string, std::chrono::steady_clock::time_point> held_since;
   const bool ended = wait_for([&] {
     const Result held = sh("squeue -h -t pending -o '%i %r'");
     std::istringstream lines(held.out);
-    for (std::string id, reason; lines >> id >> reason;)
-      if (reason == "BeginTime" && sh("scontrol update jobid=" + id + " starttime=now").status == 0) ++releases;
+    const auto now = std::chrono::steady_clock::now();
+    std::set<std::string> seen;
+    for (std::string id, reason; lines >> id >> reason;) {
+      if (reason != "BeginTime") continue;
+      seen.insert(id);
+      const auto since = held_since.emplace(id, now).first->second;
+      if (now - since < std::chrono::seconds(5)) continue;
+      if (sh("scontrol update jobid=" + id + " starttime=now").status == 0) ++releases;
+      held_since.erase(id);
+    }
+    for (auto it = held_since.begin(); it != held_since.end();)
+      it = seen.count(it->first) ? std::next(it) : held_since.erase(it);
     return waitpid(pid, nullptr, WNOHANG) == pid;
-  }, 400);
+  }, 600);
   ASSERT_TRUE(ended) << slurp(log) << c.logs();
   Store s = Store::open(c.db(), OpenMode::ReadOnly);
   const auto r = s.query("SELECT state, attempts, run_dir, executor_handle, message FROM runs");
   ASSERT_EQ(r.rows.size(), 1u);
-  EXPECT_EQ(str(r.rows[0][0]), "completed") << str(r.rows[0][4]) << slurp(log);
-  EXPECT_EQ(num(r.rows[0][1]), 0.0);  // no failed attempt: the requeues are one attempt
   const fs::path run_dir = str(r.rows[0][2]);
   const std::string sim_log = slurp(run_dir / "simulate.log");
+  std::string job_out;
+  for (const auto& e : fs::directory_iterator(run_dir))
+    if (e.path().filename().string().rfind("slurm-", 0) == 0) job_out += slurp(e.path());
+  ASSERT_EQ(str(r.rows[0][0]), "completed") << str(r.rows[0][4]) << slurp(log) << "\n--- simulate.log:\n"
+                                            << sim_log << "\n--- job output:\n" << job_out << c.logs();
+  EXPECT_EQ(num(r.rows[0][1]), 0.0);  // no failed attempt: the requeues are one attempt
   EXPECT_NE(sim_log.find("requeued after a checkpoint at the time-limit warning"), std::string::npos) << sim_log;
   EXPECT_GE(releases, 1);
   const YAML::Node result = YAML::LoadFile((run_dir / "result.json").string());
