@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "solver/checkpoint/archive.h"
+#include "study/executor.h"
 #include "support/cli.h"
 #include "support/files.h"
 
@@ -289,4 +290,31 @@ TEST_F(Checkpoint, DamagedForeignOrMissingCheckpointsAreRefusedWithExitStatus2) 
   EXPECT_EQ(without_timings(slurp(run / "result.json")), without_timings(reference_));
 }
 
+}  // namespace
+
+namespace {
+// What the study orchestrator does with a run directory before it restarts
+// a run (study/executor.h): a whole checkpoint is resumed, a damaged one is
+// removed with the reason, so the run starts again from t = 0.
+TEST_F(Checkpoint, TheStudyResumesAWholeCheckpointAndRerunsADamagedOneFromTheStart) {
+  const fs::path run = stopped_run(scratch_->dir, "orchestrated");
+  whipple::study::RunRequest r;
+  r.run_dir = run.string();
+  std::string why;
+  EXPECT_TRUE(whipple::study::resumable_checkpoint(r, &why)) << why;
+  EXPECT_TRUE(why.empty());
+  const auto args = whipple::study::simulate_argv("whipple", r, true);
+  EXPECT_EQ(std::vector<std::string>(args.begin(), args.begin() + 4),
+            (std::vector<std::string>{"whipple", "simulate", "--resume", run.string()}));
+
+  std::string bytes = slurp(run / "checkpoint.bin");
+  bytes[bytes.size() / 2] ^= 0x40;
+  std::ofstream(run / "checkpoint.bin", std::ios::binary | std::ios::trunc) << bytes;
+  EXPECT_FALSE(whipple::study::resumable_checkpoint(r, &why));
+  EXPECT_NE(why.find("checkpoint is"), std::string::npos) << why;  // corrupted (or truncated, by its header)
+  EXPECT_FALSE(fs::exists(run / "checkpoint.bin"));  // removed: the next start is from t = 0
+
+  EXPECT_FALSE(whipple::study::resumable_checkpoint(r, &why));  // none at all: a fresh start, no reason
+  EXPECT_TRUE(why.empty());
+}
 }  // namespace
