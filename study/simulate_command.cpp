@@ -82,7 +82,6 @@ solver::checkpoint::CheckpointHeader header_for(const LoadedScenario& scenario, 
   h.overrides = options.overrides;
   h.fingerprint = scenario_fingerprint(scenario);
   h.threads = threads_in_use();
-  h.checkpoint_every = options.checkpoint_every;
   return h;
 }
 

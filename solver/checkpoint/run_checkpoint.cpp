@@ -178,7 +178,7 @@ void request_stop() { g_stop = 1; }
 Checkpointer::Checkpointer(Simulation& sim, fs::path file, double every, CheckpointHeader header)
     : sim_(sim), file_(std::move(file)), every_(every), header_(std::move(header)),
       last_(Clock::now()) {
-  header_.checkpoint_every = every_;
+  header_.checkpoint_every = every_;  // the one place the header gets its interval
 }
 
 void Checkpointer::on_step(const Simulation&) {
