@@ -259,10 +259,45 @@ LEFT JOIN runs o ON o.series_id = c.series_id AND o.value = c.value AND o.check_
 WHERE st.archived = 0 AND c.check_resolution != '';
 )SQL";
 
+// A series may search or sweep any scenario key (docs/studies.md "Any key as
+// a variable"): the unit it is shown in and the side on which failure lies
+// are stored with it, and limits_view shows thresholds in that unit.
+const char* kV4 = R"SQL(
+ALTER TABLE series ADD COLUMN variable_unit TEXT NOT NULL DEFAULT '';
+ALTER TABLE series ADD COLUMN variable_unit_si REAL NOT NULL DEFAULT 1;
+ALTER TABLE series ADD COLUMN failure_side TEXT NOT NULL DEFAULT 'above'
+  CHECK (failure_side IN ('above', 'below'));
+UPDATE series SET variable_unit = 'km/s', variable_unit_si = 1e3 WHERE variable = 'velocity';
+UPDATE series SET variable_unit = 'g/cm', variable_unit_si = 0.1 WHERE variable = 'projectile_mass';
+UPDATE series SET variable_unit = 'mm', variable_unit_si = 1e-3, failure_side = 'below'
+  WHERE variable IN ('shield_thickness', 'wall_thickness');
+
+DROP VIEW limits_view;
+CREATE VIEW limits_view AS
+SELECT st.name AS study, se.key AS series, se.wall_type,
+       se.wall_thickness_m * 1e3 AS wall_mm,
+       se.projectile_mass_kg_per_m * 10.0 AS mass_g_cm,
+       se.shield_thickness_m * 1e3 AS shield_mm,
+       se.velocity_m_per_s * 1e-3 AS velocity_km_s,
+       se.variable, se.state,
+       se.threshold / se.variable_unit_si AS threshold_display,
+       se.threshold_uncertainty / se.variable_unit_si AS threshold_uncertainty_display,
+       se.variable_unit AS threshold_unit,
+       se.e_max_b * 1e-6 AS e_max_b_MJ_m2,
+       se.e_max_b_uncertainty * 1e-6 AS e_max_b_uncertainty_MJ_m2,
+       se.e_max_overlap,
+       se.i_max_b * 1e-3 AS i_max_b_kN_s_m2,
+       se.i_max_b_uncertainty * 1e-3 AS i_max_b_uncertainty_kN_s_m2,
+       se.i_max_overlap, se.message
+FROM series se JOIN studies st ON st.id = se.study_id
+WHERE st.archived = 0 AND se.kind = 'threshold';
+)SQL";
+
 const std::vector<Migration> kMigrations = {
     {1, "studies, series and runs", kV1},
     {2, "series_view, runs_view and limits_view in display units", kV2},
     {3, "Î_max per run and Î_max,b per series, end reasons, resolution check runs, checks_view", kV3},
+    {4, "any scenario key as a series variable: its display unit and failure side", kV4},
 };
 }  // namespace
 

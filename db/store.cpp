@@ -107,6 +107,13 @@ const char* kSeriesColumns =
 // Columns of schema version 3, and what stands for them in an older file.
 const char* kSeriesColumnsV3 = ", i_max_b, i_max_b_uncertainty, i_max_overlap";
 const char* kSeriesColumnsBeforeV3 = ", NULL, NULL, 0";
+// Version 4; before it the variables were the four named ones, whose units
+// the migration's table gives (the same as study/study_spec's).
+const char* kSeriesColumnsV4 = ", variable_unit, variable_unit_si, failure_side";
+const char* kSeriesColumnsBeforeV4 =
+    ", CASE variable WHEN 'velocity' THEN 'km/s' WHEN 'projectile_mass' THEN 'g/cm' ELSE 'mm' END"
+    ", CASE variable WHEN 'velocity' THEN 1e3 WHEN 'projectile_mass' THEN 0.1 ELSE 1e-3 END"
+    ", CASE variable WHEN 'velocity' THEN 'above' WHEN 'projectile_mass' THEN 'above' ELSE 'below' END";
 
 SeriesRecord read_series(const Stmt& q) {
   SeriesRecord s;
@@ -143,6 +150,9 @@ SeriesRecord read_series(const Stmt& q) {
   s.i_max_b = q.opt_real(c++);
   s.i_max_b_uncertainty = q.opt_real(c++);
   s.i_max_overlap = q.i32(c++) != 0;
+  s.variable_unit = q.text(c++);
+  s.variable_unit_si = q.real(c++);
+  s.failure_side = q.text(c++);
   return s;
 }
 
@@ -311,7 +321,8 @@ void Store::exec(const char* sql) {
 }
 
 std::string Store::series_columns() const {
-  return std::string(kSeriesColumns) + (schema_ >= 3 ? kSeriesColumnsV3 : kSeriesColumnsBeforeV3);
+  return std::string(kSeriesColumns) + (schema_ >= 3 ? kSeriesColumnsV3 : kSeriesColumnsBeforeV3) +
+         (schema_ >= 4 ? kSeriesColumnsV4 : kSeriesColumnsBeforeV4);
 }
 std::string Store::run_columns() const {
   return std::string(kRunColumns) + (schema_ >= 3 ? kRunColumnsV3 : kRunColumnsBeforeV3);
@@ -416,14 +427,15 @@ std::int64_t Store::ensure_series(const SeriesRecord& s) {
          "INSERT INTO series (study_id, key, ordinal, kind, wall_type, wall_thickness_m, "
          "projectile_mass_kg_per_m, shield_thickness_m, velocity_m_per_s, variable, bracket_lo, "
          "bracket_hi, bound_lo, bound_hi, tolerance, sweep_values, resolution, sp_is_failure, "
-         "inputs_json, state) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, "
-         "?14, ?15, ?16, ?17, ?18, ?19, 'pending')");
+         "inputs_json, state, variable_unit, variable_unit_si, failure_side) VALUES (?1, ?2, ?3, ?4, "
+         "?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, 'pending', ?20, ?21, ?22)");
   q.bind(1, s.study_id).bind(2, s.key).bind(3, s.ordinal).bind(4, s.kind).bind(5, s.wall_type)
       .bind(6, s.wall_thickness_m).bind(7, s.projectile_mass_kg_per_m).bind(8, s.shield_thickness_m)
       .bind(9, s.velocity_m_per_s).bind(10, s.variable).bind(11, s.bracket_lo)
       .bind(12, s.bracket_hi).bind(13, s.bound_lo).bind(14, s.bound_hi).bind(15, s.tolerance)
       .bind(16, s.sweep_values.empty() ? std::string("[]") : s.sweep_values)
-      .bind(17, s.resolution).bind(18, s.sp_is_failure).bind(19, s.inputs_json);
+      .bind(17, s.resolution).bind(18, s.sp_is_failure).bind(19, s.inputs_json)
+      .bind(20, s.variable_unit).bind(21, s.variable_unit_si).bind(22, s.failure_side);
   q.run();
   const std::int64_t id = sqlite3_last_insert_rowid(db_);
   t.commit();

@@ -60,7 +60,10 @@ struct SeriesRecord {
   std::optional<double> projectile_mass_kg_per_m;
   std::optional<double> shield_thickness_m;
   std::optional<double> velocity_m_per_s;
-  std::string variable;       // velocity | projectile_mass | shield_thickness | wall_thickness
+  std::string variable;       // velocity | projectile_mass | shield_thickness | wall_thickness | a scenario key
+  std::string variable_unit = "";   // the unit values are shown in ("km/s"; "" for a plain number)
+  double variable_unit_si = 1;      // SI value of one variable_unit
+  std::string failure_side = "above";  // above | below: where the variable makes failure likelier
   double bracket_lo = 0, bracket_hi = 0;   // SI
   double bound_lo = 0, bound_hi = 0;       // SI; widening stays inside
   double tolerance = 0;                    // SI

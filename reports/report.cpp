@@ -75,12 +75,14 @@ struct Axis {
   const char* unit;
   const char* label;
 };
-Axis axis_of(const std::string& variable) {
-  if (variable == "velocity") return {1e-3, "km/s", "impact velocity"};
-  if (variable == "projectile_mass") return {10.0, "g/cm", "projectile mass"};  // kg/m -> g/cm
-  if (variable == "shield_thickness") return {1e3, "mm", "shield thickness"};
-  if (variable == "wall_thickness") return {1e3, "mm", "wall thickness"};
-  return {1.0, "", variable.c_str()};
+Axis axis_of(const db::SeriesRecord& r) {
+  const std::string& v = r.variable;
+  if (v == "velocity") return {1e-3, "km/s", "impact velocity"};
+  if (v == "projectile_mass") return {10.0, "g/cm", "projectile mass"};  // kg/m -> g/cm
+  if (v == "shield_thickness") return {1e3, "mm", "shield thickness"};
+  if (v == "wall_thickness") return {1e3, "mm", "wall thickness"};
+  // A scenario key (docs/studies.md "Any key as a variable"), in the unit the study wrote it in.
+  return {r.variable_unit_si > 0 ? 1.0 / r.variable_unit_si : 1.0, r.variable_unit.c_str(), v.c_str()};
 }
 constexpr double kE = 1e-6;  // J/m² -> MJ/m²
 
@@ -150,7 +152,7 @@ void render(const fs::path& dir, const Chart& c, const std::string& dat, const s
 
 // Figure 5: Ê_max of every run against the searched variable, the series' Ê_max,b as a line.
 Chart chart_emax(const fs::path& dir, const SeriesSummary& s) {
-  const Axis a = axis_of(s.rec.variable);
+  const Axis a = axis_of(s.rec);
   Chart c{"emax_" + label_of(s.rec),
           "Ê_{max} against " + std::string(a.label) + ", series " + label_of(s.rec) + " (wall " +
               s.rec.wall_type + ")",
@@ -239,7 +241,7 @@ std::optional<Chart> chart_profile(const fs::path& dir, const SeriesSummary& s) 
     if (!p.x_m.empty()) ps.push_back({&**r, std::move(p), what});
   }
   if (ps.empty()) return std::nullopt;
-  const Axis a = axis_of(s.rec.variable);
+  const Axis a = axis_of(s.rec);
   Chart c{"profile_" + label_of(s.rec), "Ê(x) along the wall, series " + label_of(s.rec),
           "Fluence Ê(x) along the wall for the runs of series " + label_of(s.rec) +
               " that define its Ê_max,b bracket, averaged over the sensor's averaging width (the curve whose "
@@ -651,7 +653,7 @@ std::string check_cell(const db::ResolutionCheck& c) {
 }
 
 std::string threshold_cell(const db::SeriesRecord& r) {
-  const Axis a = axis_of(r.variable);
+  const Axis a = axis_of(r);
   if (!r.threshold) return "—";
   return num(*r.threshold * a.scale) + " ± " + num(r.threshold_uncertainty.value_or(0) * a.scale, "%.3g") + " " + a.unit;
 }
@@ -670,7 +672,7 @@ TextTable series_table(const std::vector<SeriesSummary>& ss) {
 // "3.45 km/s: NP → NP": a bracketing value, its verdict at the series' preset and at the finer one.
 std::string verdict_cell(const db::SeriesRecord& rec, const std::optional<double>& value,
                          const std::optional<db::RunRecord>& at, const std::optional<db::RunRecord>& finer) {
-  const Axis a = axis_of(rec.variable);
+  const Axis a = axis_of(rec);
   auto outcome = [](const std::optional<db::RunRecord>& r) {
     return r && r->state == "completed" ? r->outcome : std::string("…");
   };
@@ -916,7 +918,7 @@ void write_report(const ReportOptions& opt) {
     for (const auto& s : ss)
       for (auto [r, what] : {std::pair{&s.min_fail_run, "perforated"}, std::pair{&s.max_safe_run, "not perforated"}})
         if (*r && drawn.insert((*r)->id).second)
-          if (auto c = chart_cloud(tmp, **r, what, axis_of(s.rec.variable))) charts.push_back(*c);
+          if (auto c = chart_cloud(tmp, **r, what, axis_of(s.rec))) charts.push_back(*c);
 
     write_file(tmp / "series.csv", series_csv(ss));
     write_file(tmp / "runs.csv", runs_csv(ss, all));

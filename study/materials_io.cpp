@@ -1,5 +1,7 @@
 #include "study/materials_io.h"
 
+#include <filesystem>
+
 #include <cmath>
 
 namespace whipple::study {
@@ -197,12 +199,23 @@ MaterialLibrary read_material_library(const YamlDocument& doc, const YAML::Node&
   return lib;
 }
 
-MaterialLibrary load_material_library(const std::string& path) {
-  const YamlDocument doc = YamlDocument::load_file(path);
+MaterialLibrary load_material_library(const std::string& path, const std::vector<std::string>& overrides) {
+  YamlDocument doc = YamlDocument::load_file(path);
+  doc.apply_overrides(doc.root(), overrides);
   MapReader top(doc, doc.root(), "the materials file");
   const YAML::Node materials = top.require("materials");
   top.finish();
   return read_material_library(doc, materials);
+}
+
+MaterialLibrary read_scenario_materials(const YamlDocument& doc, MapReader& r) {
+  if (!r.has("materials")) return load_material_library(default_materials_path(), doc.material_overrides());
+  const YAML::Node m = r.get("materials");
+  if (m.IsMap()) return read_material_library(doc, m);
+  std::filesystem::path path(read_string(doc, m, "a materials file path or a mapping of materials"));
+  if (path.is_relative()) path = std::filesystem::path(doc.file()).parent_path() / path;
+  if (!std::filesystem::is_regular_file(path)) doc.fail(m, "cannot read the materials file `" + path.string() + "`");
+  return load_material_library(path.string(), doc.material_overrides());
 }
 
 }  // namespace whipple::study

@@ -24,8 +24,13 @@ struct MaterialLibrary {
 // templates/materials.yaml of the source tree.
 std::string default_materials_path();
 
-// A file whose single top-level key is `materials:`.
-MaterialLibrary load_material_library(const std::string& path);
+// A file whose single top-level key is `materials:`. `overrides` are --set
+// options whose path starts with `materials.`, applied to it before it is read.
+MaterialLibrary load_material_library(const std::string& path, const std::vector<std::string>& overrides = {});
+// The `materials` key of a scenario's mapping: an inline mapping, a file
+// (relative to the scenario), or templates/materials.yaml when absent; a
+// file takes the document's material_overrides().
+MaterialLibrary read_scenario_materials(const YamlDocument& doc, MapReader& scenario);
 // The `materials:` mapping of a document (name -> definition).
 MaterialLibrary read_material_library(const YamlDocument& doc, const YAML::Node& materials);
 // One definition.

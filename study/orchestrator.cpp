@@ -109,13 +109,12 @@ class SearchPlan final : public DrivePlan {
  private:
   std::string bracket_text(std::size_t i) const {
     const db::SeriesRecord& rec = items[i].rec;
-    const auto v = series_variable(rec);
-    if (!v) return "";
+    const StudyVariable v = variable_of(rec);
     const auto& p = progress_[i];
     if (rec.kind == "sweep")
       return std::to_string(p.completed) + "/" + std::to_string(sweep_values(rec).size()) + " values";
-    auto f = [&](const std::optional<double>& x) { return x ? format_value(*v, *x) : std::string("?"); };
-    return std::string(variable_info(*v).name) + " safe " + f(p.safe) + ", fails " + f(p.fail);
+    auto f = [&](const std::optional<double>& x) { return x ? format_value(v, *x) : std::string("?"); };
+    return v.name + " safe " + f(p.safe) + ", fails " + f(p.fail);
   }
 
   std::string event(std::size_t i) const {
@@ -124,8 +123,8 @@ class SearchPlan final : public DrivePlan {
     const std::string b = bracket_text(i);
     if (!b.empty()) ev += " (" + b + ")";
     if (p.threshold) {
-      const auto v = series_variable(items[i].rec);
-      ev += ", threshold " + format_value(*v, *p.threshold) + " ± " + format_value(*v, *p.threshold_uncertainty);
+      const StudyVariable v = variable_of(items[i].rec);
+      ev += ", threshold " + format_value(v, *p.threshold) + " ± " + format_value(v, *p.threshold_uncertainty);
     }
     if (!p.message.empty()) ev += ": " + p.message;
     return ev;

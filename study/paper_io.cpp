@@ -149,7 +149,8 @@ std::vector<std::string> wall_type_names(const std::string& dir) {
 }
 
 solver::WallLayup load_layup(const std::string& path, const MaterialLibrary& library,
-                             std::vector<solver::Material>& materials, std::vector<int>& used) {
+                             std::vector<solver::Material>& materials, std::vector<int>& used,
+                             const LayupRoles& roles) {
   const YamlDocument doc = YamlDocument::load_file(path);
   MapReader top(doc, doc.root(), "the layup file");
   const YAML::Node main = top.require("layup");
@@ -171,7 +172,10 @@ solver::WallLayup load_layup(const std::string& path, const MaterialLibrary& lib
     if (std::find(names.begin(), names.end(), layer.name) != names.end())
       l.fail(l.get("name"), "the layer name `" + layer.name + "` is used twice in this layup");
     names.push_back(layer.name);
-    layer.material = use_material(doc, l.require("material"), library, materials, used);
+    const YAML::Node material = l.require("material");
+    const YAML::Node* filled = material.IsScalar() ? roles.filled(material.Scalar()) : nullptr;
+    layer.material = filled ? use_material(doc, *filled, library, materials, used)
+                            : use_material(doc, material, library, materials, used);
     layer.fraction = read_fraction(doc, l.require("fraction"));
     if (l.has("ply_angle")) layer.ply_angle_deg = read_ply_angle(doc, l.get("ply_angle"));
     l.finish();
@@ -215,21 +219,7 @@ PaperInput read_paper_input(const YamlDocument& doc, const YAML::Node& main) {
   MapReader r(doc, main, "`paper`");
   r.allow("name");
 
-  // Materials: a file (relative to this one), an inline mapping, or the template.
-  MaterialLibrary library;
-  if (r.has("materials")) {
-    const YAML::Node m = r.get("materials");
-    if (m.IsMap()) {
-      library = read_material_library(doc, m);
-    } else {
-      fs::path path(read_string(doc, m, "a materials file path or a mapping of materials"));
-      if (path.is_relative()) path = fs::path(doc.file()).parent_path() / path;
-      if (!fs::is_regular_file(path)) doc.fail(m, "cannot read the materials file `" + path.string() + "`");
-      library = load_material_library(path.string());
-    }
-  } else {
-    library = load_material_library(default_materials_path());
-  }
+  MaterialLibrary library = read_scenario_materials(doc, r);
   std::vector<int> used(library.materials.size(), -1);
 
   p.velocity = r.positive("velocity", k::speed);
@@ -268,6 +258,18 @@ PaperInput read_paper_input(const YamlDocument& doc, const YAML::Node& main) {
     p.wall_thickness = w.positive("thickness", k::length);
     p.wall_width = w.positive("width", k::length, p.wall_width);
     p.bonded = w.choice("bond", {"bonded", "contact"}, 0) == 0;
+    // The materials that fill the layups' roles (a layup names `laminate` or
+    // `plate`, not a data set): Table 2's Gr/Ep and Table 1's aluminium by
+    // default, or any material of the materials file, e.g. `gr_ep_calibrated`.
+    LayupRoles roles;
+    for (auto& [role, node] : roles.materials) {
+      if (!w.has(role)) continue;
+      node = w.get(role);
+      const std::string name = read_string(doc, node, "a material name");
+      if (library.find(name) < 0)
+        doc.fail(node, "`wall." + role + "` names no material `" + name + "`" + did_you_mean(name, library.names()) +
+                           " of " + library.file);
+    }
     std::string dir = default_walls_dir();
     if (w.has("layups")) {
       fs::path d(read_string(doc, w.get("layups"), "a directory of layup files"));
@@ -288,7 +290,7 @@ PaperInput read_paper_input(const YamlDocument& doc, const YAML::Node& main) {
                                 " offers " + (list.empty() ? "none" : list) +
                                 ", and `none` runs the debris cloud alone");
       }
-      p.wall = load_layup(file.string(), library, p.materials, used);
+      p.wall = load_layup(file.string(), library, p.materials, used, roles);
     }
   }
   p.resolution = read_resolution(doc, r.require("resolution"));

@@ -44,10 +44,26 @@ std::string default_walls_dir();
 // The wall types a directory offers: typeNAME.yaml -> NAME, sorted.
 std::vector<std::string> wall_type_names(const std::string& dir);
 
+// The roles a layup's layers may name instead of a material, and the
+// material of the materials file that fills each: `laminate` (the plies,
+// `gr_ep` unless `wall.laminate` says otherwise) and `plate` (the hybrids'
+// metal, `aluminium` unless `wall.plate` says otherwise).
+struct LayupRoles {
+  std::vector<std::pair<std::string, YAML::Node>> materials = {{"laminate", YAML::Node("gr_ep")},
+                                                                {"plate", YAML::Node("aluminium")}};
+  // The material node a role names, or null when `name` is no role.
+  const YAML::Node* filled(const std::string& name) const {
+    for (const auto& [role, node] : materials)
+      if (role == name) return &node;
+    return nullptr;
+  }
+};
+
 // Reads a layup file. Materials are looked up in `library` and appended to
 // `materials` (once each; `used[i]` is library material i's index there or
 // -1). Throws InputError at the offending node of the layup file.
 solver::WallLayup load_layup(const std::string& path, const MaterialLibrary& library,
-                             std::vector<solver::Material>& materials, std::vector<int>& used);
+                             std::vector<solver::Material>& materials, std::vector<int>& used,
+                             const LayupRoles& roles = {});
 
 }  // namespace whipple::study

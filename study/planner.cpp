@@ -27,7 +27,10 @@ db::SeriesRecord to_record(const StudySpec& study, const SeriesSpec& s, int ordi
   r.projectile_mass_kg_per_m = s.projectile_mass;
   r.shield_thickness_m = s.shield_thickness;
   r.velocity_m_per_s = s.velocity;
-  r.variable = variable_info(s.variable).name;
+  r.variable = s.variable.name;
+  r.variable_unit = s.variable.unit;
+  r.variable_unit_si = s.variable.unit_si;
+  r.failure_side = s.variable.failure_side == FailureSide::Below ? "below" : "above";
   r.resolution = s.resolution;
   r.sp_is_failure = study.sp_is_failure;
   if (s.sweep) {
@@ -57,7 +60,6 @@ db::SeriesRecord to_record(const StudySpec& study, const SeriesSpec& s, int ordi
   return r;
 }
 
-std::optional<Variable> series_variable(const db::SeriesRecord& r) { return variable_from_name(r.variable); }
 
 StoredInputs stored_inputs(const db::SeriesRecord& r) {
   StoredInputs in;
@@ -67,7 +69,7 @@ StoredInputs stored_inputs(const db::SeriesRecord& r) {
   in.spec.projectile_mass = r.projectile_mass_kg_per_m;
   in.spec.shield_thickness = r.shield_thickness_m;
   in.spec.velocity = r.velocity_m_per_s;
-  in.spec.variable = series_variable(r).value_or(Variable::Velocity);
+  in.spec.variable = variable_of(r);
   in.spec.sweep = r.kind == "sweep";
   in.spec.resolution = r.resolution;
   try {
@@ -94,8 +96,8 @@ SearchSettings search_settings(const db::SeriesRecord& r) {
   s.bound_lo = r.bound_lo;
   s.bound_hi = r.bound_hi;
   s.tolerance = r.tolerance;
-  const auto v = series_variable(r);
-  s.failure_side = v ? variable_info(*v).failure_side : FailureSide::Above;
+  const StudyVariable v = variable_of(r);
+  s.failure_side = v.failure_side;
   // Series stored before the option existed searched by bisection, and go on so.
   s.guided = false;
   try {
@@ -103,16 +105,17 @@ SearchSettings search_settings(const db::SeriesRecord& r) {
     s.guided = n["search_method"] && n["search_method"].as<std::string>("") == "guided";
   } catch (const YAML::Exception&) {
   }
-  // A wall-thickness search changes the wall itself: its runs share no wall's load.
-  if (v && *v == Variable::WallThickness) s.guided = false;
+  // A wall-thickness search changes the wall itself, and a scenario key may
+  // change anything: their runs share no wall's load.
+  if (!v.named || v.is(Variable::WallThickness)) s.guided = false;
   return s;
 }
 
 namespace {
 // The wall's identity with or without its thickness.
 std::string wall_text(const db::SeriesRecord& r, bool with_thickness) {
-  const auto v = series_variable(r);
-  if (r.wall_type == "none" || !r.wall_thickness_m || (v && *v == Variable::WallThickness)) return "";
+  const StudyVariable v = variable_of(r);
+  if (r.wall_type == "none" || !r.wall_thickness_m || !v.named || v.is(Variable::WallThickness)) return "";
   const StoredInputs in = stored_inputs(r);
   std::ostringstream o;
   o.precision(17);
@@ -242,7 +245,7 @@ SeriesProgress derive_progress(const db::SeriesRecord& series, const std::vector
       ++p.pending;
     }
   }
-  const auto var = series_variable(series);
+  const StudyVariable var = variable_of(series);
   SearchStatus st = series.kind == "sweep" ? derive_sweep(sweep_values(series), obs)
                                            : derive_search(search_settings(series), obs, guide);
   // A guided value depends on other series' runs, which may have completed
@@ -269,7 +272,7 @@ SeriesProgress derive_progress(const db::SeriesRecord& series, const std::vector
   p.message = st.message;
   if (missing_outcome) {
     p.state = "failed";
-    p.message = "the run at " + (var ? format_value(*var, missing_value) : std::to_string(missing_value)) +
+    p.message = "the run at " + format_value(var, missing_value) +
                 " has no outcome (P/SP/NP): a threshold search needs a rear wall in the scenario";
     return p;
   }
@@ -290,7 +293,7 @@ SeriesProgress derive_progress(const db::SeriesRecord& series, const std::vector
       if (blocked && (series.kind == "threshold" || next.empty())) {
         p.state = "failed";
         p.message = "run " + std::to_string(blocked->seq) + " at " +
-                    (var ? format_value(*var, blocked->value) : std::to_string(blocked->value)) +
+                    format_value(var, blocked->value) +
                     " failed after " + std::to_string(blocked->attempts) + " attempts: " +
                     blocked->message;
         if (series.kind == "threshold") next.clear();
@@ -338,12 +341,12 @@ std::vector<SeriesPlan> plan_study(const StudySpec& study, const CostModel& mode
     p.seconds_per_run = it == model.seconds_per_run.end() ? 0 : it->second;
     if (s.sweep) {
       p.expected_runs = p.max_runs = static_cast<int>(s.sweep_values.size());
-      p.description = std::string("sweep ") + variable_info(s.variable).name + " over " +
+      p.description = "sweep " + s.variable.name + " over " +
                       std::to_string(s.sweep_values.size()) + " values";
     } else {
       p.expected_runs = bisection_runs(s.search);
       p.max_runs = max_search_runs(s.search);
-      p.description = std::string(variable_info(s.variable).name) + " in [" +
+      p.description = s.variable.name + " in [" +
                       format_value(s.variable, s.search.lo) + ", " +
                       format_value(s.variable, s.search.hi) + "] to " +
                       format_value(s.variable, s.search.tolerance);
@@ -441,15 +444,15 @@ struct StatusRow {
 StatusRow status_row(const db::SeriesRecord& s, const std::vector<db::RunRecord>& runs,
                      const std::vector<db::RunRecord>& checks) {
   const SeriesProgress p = derive_progress(s, runs);
-  const auto v = series_variable(s);
-  auto f = [&](const std::optional<double>& x) { return x && v ? format_value(*v, *x) : std::string("?"); };
+  const StudyVariable v = variable_of(s);
+  auto f = [&](const std::optional<double>& x) { return x ? format_value(v, *x) : std::string("?"); };
   const std::string bracket = s.kind == "sweep"
                                   ? std::to_string(p.completed) + "/" + std::to_string(sweep_values(s).size()) + " values"
                                   : f(p.safe) + " .. " + f(p.fail);
   const std::string counts =
       std::to_string(p.completed) + "/" + std::to_string(p.running) + "/" + std::to_string(p.failed);
   const std::string threshold =
-      p.threshold && v ? format_value(*v, *p.threshold) + " ± " + format_value(*v, *p.threshold_uncertainty) : "";
+      p.threshold ? format_value(v, *p.threshold) + " ± " + format_value(v, *p.threshold_uncertainty) : "";
   std::string emaxb = metric_text(p.e_max_b, 1e-6);
   if (emaxb.empty() && s.kind == "sweep") emaxb = sweep_e_max_range(runs);
   // The check of the series as derived from its runs, like the rest of the row.

@@ -18,7 +18,6 @@ namespace whipple::study {
 db::SeriesRecord to_record(const StudySpec& study, const SeriesSpec& s, int ordinal);
 SearchSettings search_settings(const db::SeriesRecord& r);
 std::vector<double> sweep_values(const db::SeriesRecord& r);
-std::optional<Variable> series_variable(const db::SeriesRecord& r);
 // A stored series as a spec again (for its run_overrides) and its scenario,
 // from the record alone: what `whipple converge` reruns. The scenario is
 // empty when the stored inputs cannot be read.

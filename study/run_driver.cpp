@@ -69,8 +69,7 @@ std::string run_dir_for(const std::string& root, const DriveItem& it, double val
 }
 
 std::string value_text(const db::SeriesRecord& rec, double value) {
-  const auto v = series_variable(rec);
-  return v ? format_value(*v, value) : std::to_string(value);
+  return format_value(variable_of(rec), value);
 }
 
 class Driver {

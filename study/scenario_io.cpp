@@ -170,24 +170,7 @@ LoadedScenario read_generic_scenario(const YamlDocument& doc, const YAML::Node& 
   solver::SimulationSettings& settings = spec.settings;
   spec.name = r.string("name");
 
-  // Materials: a file (relative to this one), an inline mapping, or the
-  // source tree's template.
-  MaterialLibrary library;
-  if (r.has("materials")) {
-    const YAML::Node m = r.get("materials");
-    if (m.IsMap()) {
-      library = read_material_library(doc, m);
-    } else {
-      const std::string given = read_string(doc, m, "a materials file path or a mapping of materials");
-      fs::path path(given);
-      if (path.is_relative()) path = fs::path(doc.file()).parent_path() / path;
-      if (!fs::is_regular_file(path))
-        doc.fail(m, "cannot read the materials file `" + path.string() + "`");
-      library = load_material_library(path.string());
-    }
-  } else {
-    library = load_material_library(default_materials_path());
-  }
+  MaterialLibrary library = read_scenario_materials(doc, r);
   MaterialUse use{&library, std::vector<int>(library.materials.size(), -1), &spec};
 
   std::string spacing_note;  // where the scenario's spacing came from, if an option
@@ -359,7 +342,17 @@ LoadedScenario read_scenario_document(YamlDocument& doc, const std::vector<std::
     doc.fail(key, "unknown kind of scenario `" + kind + "`" + did_you_mean(kind, scenario_kind_names()) +
                       "; expected one of " + kinds);
   YAML::Node main = root[kind];
-  doc.apply_overrides(main, overrides);
+  // Options into `materials.` go to the materials file when the scenario
+  // names one (or none: the template), to the scenario's own mapping when it
+  // holds the materials inline.
+  const YAML::Node& const_main = main;
+  const YAML::Node inline_materials = const_main["materials"];
+  const bool materials_inline = inline_materials.IsDefined() && inline_materials.IsMap();
+  std::vector<std::string> own, to_materials;
+  for (const auto& o : overrides)
+    (!materials_inline && o.rfind("materials.", 0) == 0 ? to_materials : own).push_back(o);
+  doc.apply_overrides(main, own);
+  doc.set_material_overrides(std::move(to_materials));
   LoadedScenario out = it->second(doc, main);
   out.kind = kind;
   return out;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -15,6 +16,7 @@
 
 #include "study/input_error.h"
 #include "study/paper_io.h"
+#include "study/scenario_io.h"
 #include "study/units.h"
 
 namespace whipple::study {
@@ -58,6 +60,47 @@ std::optional<Variable> variable_from_name(std::string_view name) {
   return std::nullopt;
 }
 
+StudyVariable named_variable(Variable v) {
+  const VariableInfo& i = variable_info(v);
+  StudyVariable out;
+  out.named = v;
+  out.name = i.name;
+  out.set_key = i.set_key;
+  out.unit = i.display_unit;
+  out.unit_si = 1.0 / i.display_factor;
+  out.failure_side = i.failure_side;
+  return out;
+}
+
+StudyVariable variable_of(const db::SeriesRecord& r) {
+  if (const auto v = variable_from_name(r.variable)) return named_variable(*v);
+  StudyVariable out;
+  out.name = out.set_key = r.variable;
+  out.unit = r.variable_unit;
+  out.unit_si = r.variable_unit_si > 0 ? r.variable_unit_si : 1.0;
+  out.failure_side = r.failure_side == "below" ? FailureSide::Below : FailureSide::Above;
+  return out;
+}
+
+namespace {
+// The shortest text that reads back as the same double: 0.1, not 0.10000000000000001.
+std::string exact_text(double x) {
+  char b[40];
+  for (int digits = 15; digits <= 17; ++digits) {
+    std::snprintf(b, sizeof b, "%.*g", digits, x);
+    if (std::strtod(b, nullptr) == x) break;
+  }
+  return b;
+}
+}  // namespace
+
+std::string set_option(const StudyVariable& v, double si) {
+  // A named variable is passed in SI; a key in the study's own unit, so that
+  // the key's reader checks its dimension.
+  if (v.named) return v.set_key + "=" + exact_text(si) + variable_info(*v.named).si_unit;
+  return v.set_key + "=" + exact_text(si / v.unit_si) + v.unit;
+}
+
 std::vector<std::string> known_wall_types() {
   std::vector<std::string> out(kPaperWallTypes.begin(), kPaperWallTypes.end());
   // A layup added as data: templates/walls/type<TYPE>.yaml (study/paper_io).
@@ -67,20 +110,14 @@ std::vector<std::string> known_wall_types() {
   return out;
 }
 
-std::string format_value(Variable v, double si) {
-  const VariableInfo& i = variable_info(v);
+std::string format_value(const StudyVariable& v, double si) {
   char b[48];
-  std::snprintf(b, sizeof b, "%.6g %s", si * i.display_factor, i.display_unit);
-  return b;
+  std::snprintf(b, sizeof b, "%.6g", si / v.unit_si);
+  return v.unit.empty() ? std::string(b) : std::string(b) + " " + v.unit;
 }
 
 namespace {
 
-std::string si_text(double v, const char* unit) {
-  char b[48];
-  std::snprintf(b, sizeof b, "%.17g%s", v, unit);
-  return b;
-}
 
 // --- parsing helpers: every error carries the node's position -----------------
 
@@ -201,24 +238,65 @@ std::vector<YAML::Node> one_or_many(const Ctx& c, const YAML::Node& n, const std
   return out;
 }
 
-// Two values [lo, hi] with lo < hi.
-std::pair<double, double> interval(const Ctx& c, const YAML::Node& n, Variable v,
-                                   const std::string& what) {
-  const std::string unit = variable_info(v).display_unit;
-  if (!n.IsSequence() || n.size() != 2)
-    c.fail(n, "expected " + what + " as two values [low, high] (e.g. in " + unit + "), got " +
-                  (n.IsSequence() ? "a list of " + std::to_string(n.size()) : type_name(n)));
-  const double lo = positive_quantity(c, n[0], kind_of(v), what + " low end");
-  const double hi = positive_quantity(c, n[1], kind_of(v), what + " high end");
-  if (!(lo < hi))
-    c.fail(n, "expected " + what + " with low < high, got an empty interval [" + n[0].Scalar() +
-                  ", " + n[1].Scalar() + "]");
-  return {lo, hi};
-}
+// Reads the values of a series' variable. A named variable has its kind
+// (`4 km/s`); a scenario key takes whatever unit its first value is written
+// in, and every other value of the series must have the same dimension (the
+// key's own reader checks that dimension when the study is planned).
+struct VariableValues {
+  VariableValues(const Ctx& ctx, StudyVariable& v) : c(ctx), var(v) {}
+  const Ctx& c;
+  StudyVariable& var;
+  bool unit_known = false;
+  units::Dimension dim;
 
-std::vector<std::pair<std::string, std::string>> set_pairs(const Ctx& c, const YAML::Node& n) {
+  double read(const YAML::Node& n, const std::string& what, bool positive = true) {
+    if (var.named)
+      return positive ? positive_quantity(c, n, kind_of(*var.named), what)
+                      : quantity(c, n, kind_of(*var.named), what);
+    if (!n.IsScalar()) c.fail(n, "expected a value for " + what + ", got " + type_name(n));
+    units::SplitQuantity q;
+    units::Unit u;
+    try {
+      q = units::split_quantity(n.Scalar());
+      if (!q.unit.empty()) u = units::parse_unit(q.unit);
+    } catch (const units::UnitError& e) {
+      c.fail(n, what + ": " + e.what());
+    }
+    if (!std::isfinite(q.number)) c.fail(n, what + ": expected a finite value, got `" + n.Scalar() + "`");
+    if (!unit_known) {
+      unit_known = true;
+      dim = u.dim;
+      var.unit = q.unit;
+      var.unit_si = u.factor;
+    } else if (!(u.dim == dim) && !(q.number == 0 && q.unit.empty())) {
+      c.fail(n, what + ": expected a value in the unit of `" + var.name + "`'s first value (`" +
+                    (var.unit.empty() ? std::string("a plain number") : var.unit) + "`), got `" + n.Scalar() + "`");
+    }
+    return q.number * u.factor;
+  }
+
+  // Two values [lo, hi] with lo < hi.
+  std::pair<double, double> interval(const YAML::Node& n, const std::string& what) {
+    if (!n.IsSequence() || n.size() != 2)
+      c.fail(n, "expected " + what + " as two values [low, high]" +
+                    (var.unit.empty() ? std::string() : " (e.g. in " + var.unit + ")") + ", got " +
+                    (n.IsSequence() ? "a list of " + std::to_string(n.size()) : type_name(n)));
+    const double lo = read(n[0], what + " low end");
+    const double hi = read(n[1], what + " high end");
+    if (!(lo < hi))
+      c.fail(n, "expected " + what + " with low < high, got an empty interval [" + n[0].Scalar() +
+                    ", " + n[1].Scalar() + "]");
+    return {lo, hi};
+  }
+};
+
+// `set: {key: value}` pairs. A list of values is a matrix axis: the series
+// is made once per value (`wall.laminate: [gr_ep, gr_ep_calibrated]`).
+using SetValues = std::vector<std::pair<std::string, std::vector<std::string>>>;
+
+SetValues set_pairs(const Ctx& c, const YAML::Node& n) {
   require_map(c, n, "`set`: scenario keys and values");
-  std::vector<std::pair<std::string, std::string>> out;
+  SetValues out;
   std::set<std::string> seen;
   for (auto it = n.begin(); it != n.end(); ++it) {
     const std::string k = scalar(c, it->first, "a scenario key");
@@ -229,7 +307,14 @@ std::vector<std::pair<std::string, std::string>> set_pairs(const Ctx& c, const Y
                               "` in the series, not in `set`");
     if (k == kWallTypeSetKey || k == kResolutionSetKey)
       c.fail(it->first, "`" + k + "` is set by the series: use `wall_type` / `resolution`");
-    out.emplace_back(k, scalar(c, it->second, "a value for `" + k + "`"));
+    std::vector<std::string> values;
+    for (const auto& e : one_or_many(c, it->second, "`" + k + "`")) {
+      const std::string v = scalar(c, e, "a value for `" + k + "`");
+      if (std::find(values.begin(), values.end(), v) != values.end())
+        c.fail(e, "value `" + v + "` is listed twice");
+      values.push_back(v);
+    }
+    out.emplace_back(k, std::move(values));
   }
   return out;
 }
@@ -256,7 +341,11 @@ std::string identity(const SeriesSpec& s) {
   opt(s.projectile_mass);
   opt(s.shield_thickness);
   opt(s.velocity);
-  o << variable_info(s.variable).name << '|' << (s.sweep ? "sweep" : "search") << '|';
+  o << s.variable.name << '|' << (s.sweep ? "sweep" : "search") << '|';
+  // A key's unit and side decide its runs too (named variables: fixed, and
+  // left out so that the hashes of studies written before keys stay).
+  if (!s.variable.named)
+    o << s.variable.unit << '|' << (s.variable.failure_side == FailureSide::Below ? "below" : "above") << '|';
   if (s.sweep) {
     for (double v : s.sweep_values) o << v << ',';
   } else {
@@ -280,8 +369,74 @@ std::string make_key(const SeriesSpec& s) {
   add("m", Variable::ProjectileMass, s.projectile_mass);
   add("Hd", Variable::ShieldThickness, s.shield_thickness);
   add("V", Variable::Velocity, s.velocity);
-  k += std::string(" ") + (s.sweep ? "sweep " : "search ") + variable_info(s.variable).name + "]";
+  k += std::string(" ") + (s.sweep ? "sweep " : "search ") + s.variable.name + "]";
   return k;
+}
+
+// The `variable` of a search or sweep: a named one, or a scenario key with,
+// for a search, the side on which failure lies (`failure: above | below`).
+StudyVariable read_series_variable(const Ctx& c, const YAML::Node& what, bool search) {
+  const YAML::Node vn = what["variable"];
+  const std::string name = scalar(c, vn, "a variable name");
+  if (const auto named = variable_from_name(name)) {
+    if (what["failure"])
+      c.fail(what["failure"], "`" + name + "` fails " +
+                                  (variable_info(*named).failure_side == FailureSide::Above ? "above" : "below") +
+                                  " its limit by definition: remove `failure` (it is for a scenario key)");
+    return named_variable(*named);
+  }
+  std::string named_list;
+  for (const auto& v : all_variables()) {
+    named_list += (named_list.empty() ? "" : ", ") + std::string(v.name);
+    if (name == v.set_key)
+      c.fail(vn, "`" + name + "` is the study variable `" + v.name + "`: write `variable: " + v.name + "`");
+  }
+  if (name == kWallTypeSetKey || name == kResolutionSetKey)
+    c.fail(vn, "`" + name + "` is set by the series: list its values in `wall_type` / `resolution`");
+  const bool bare = name.find('.') == std::string::npos;
+  std::vector<std::string> named_names;
+  for (const auto& i : all_variables()) named_names.push_back(i.name);
+  const std::string hint = did_you_mean(name, named_names);
+  if (bare && !hint.empty()) c.fail(vn, "unknown variable `" + name + "`" + hint);
+  if (bare && search && !what["failure"])
+    c.fail(vn, "unknown variable `" + name + "` (expected " + named_list +
+                   "; a search over a scenario key also says on which side the wall fails: `failure: above` or `below`)");
+  for (char ch : name)
+    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '.' || ch == '-'))
+      c.fail(vn, "expected a variable (" + named_list + ") or a scenario key (a dotted path such as "
+                 "`materials.gr_ep.failure.scale`), got `" + name + "`");
+  StudyVariable v;
+  v.name = v.set_key = name;
+  if (search) {
+    if (!what["failure"])
+      c.fail(what, "a search over the scenario key `" + name +
+                       "` needs `failure: above` or `failure: below`: the side of the limit on which the wall fails");
+    const std::string side = scalar(c, what["failure"], "`above` or `below`");
+    if (side != "above" && side != "below")
+      c.fail(what["failure"], "expected `failure: above` or `failure: below`, got `" + side + "`");
+    v.failure_side = side == "below" ? FailureSide::Below : FailureSide::Above;
+  }
+  return v;
+}
+
+// A scenario key is checked when the study is read, not when its first run
+// starts: the scenario is read with each run's --set options at the ends of
+// the bracket and bounds (or at each swept value), so an unknown path, a
+// value of the wrong dimension or one outside the key's range is an error at
+// the study's own line.
+void check_key_values(const Ctx& c, const std::string& scenario, const SeriesSpec& s,
+                      const std::vector<std::pair<double, YAML::Node>>& values) {
+  if (values.empty()) return;
+  register_paper_kind();
+  for (const auto& [value, node] : values) {
+    try {
+      (void)load_scenario(scenario, run_overrides(s, value));
+    } catch (const InputError& e) {
+      c.fail(node, "series `" + s.name + "`: the scenario refuses `" + set_option(s.variable, value) + "`: " +
+                       e.message() + " (" + e.file() + ":" + std::to_string(e.line()) + ":" +
+                       std::to_string(e.column()) + ")");
+    }
+  }
 }
 
 struct MatrixAxis {
@@ -289,8 +444,7 @@ struct MatrixAxis {
   std::vector<YAML::Node> values;
 };
 
-void parse_series_block(const Ctx& c, const YAML::Node& n, StudySpec& study,
-                        const std::vector<std::pair<std::string, std::string>>& study_set,
+void parse_series_block(const Ctx& c, const YAML::Node& n, StudySpec& study, const SetValues& study_set,
                         std::set<std::string>& names,
                         std::map<std::string, std::pair<int, int>>& identities) {
   require_map(c, n, "a series");
@@ -309,58 +463,64 @@ void parse_series_block(const Ctx& c, const YAML::Node& n, StudySpec& study,
                                  "`sweep` (a list of values)");
   const YAML::Node what = has_search ? n["search"] : n["sweep"];
   require_map(c, what, has_search ? "`search`" : "`sweep`");
-  if (has_search) check_keys(c, what, "`search`", {"variable", "bracket", "tolerance", "bounds"});
+  if (has_search) check_keys(c, what, "`search`", {"variable", "bracket", "tolerance", "bounds", "failure"});
   else check_keys(c, what, "`sweep`", {"variable", "values"});
   if (!what["variable"]) c.fail(what, "expected a `variable` to " + std::string(has_search ? "search" : "sweep"));
-  const std::string vname = scalar(c, what["variable"], "a variable name");
-  const auto var = variable_from_name(vname);
-  if (!var)
-    c.fail(what["variable"], "unknown variable `" + vname +
-                                 "` (expected velocity, projectile_mass, shield_thickness or "
-                                 "wall_thickness)");
-
+  const StudyVariable var = read_series_variable(c, what, has_search);
   SeriesSpec proto;
   proto.name = name;
   proto.line = line;
   proto.column = col;
-  proto.variable = *var;
+  proto.variable = var;
   proto.sweep = has_sweep;
   proto.resolution = n["resolution"] ? resolution(c, n["resolution"]) : study.resolution;
-  proto.extra_set = study_set;
+  SetValues set = study_set;  // study-wide, then the series' own (which win)
   if (n["set"]) {
     for (auto& kv : set_pairs(c, n["set"])) {
-      auto same = std::find_if(proto.extra_set.begin(), proto.extra_set.end(),
-                               [&](const auto& p) { return p.first == kv.first; });
-      if (same != proto.extra_set.end()) same->second = kv.second;
-      else proto.extra_set.push_back(kv);
+      auto same = std::find_if(set.begin(), set.end(), [&](const auto& p) { return p.first == kv.first; });
+      if (same != set.end()) same->second = kv.second;
+      else set.push_back(kv);
     }
   }
 
+  VariableValues values{c, proto.variable};
+  std::vector<std::pair<double, YAML::Node>> key_values;  // a key's values, checked by the scenario
   if (has_search) {
     if (!what["bracket"]) c.fail(what, "expected a `bracket` [low, high] for the search");
     if (!what["tolerance"]) c.fail(what, "expected a `tolerance` for the search");
-    const auto [lo, hi] = interval(c, what["bracket"], *var, "the bracket");
-    const double tol = quantity(c, what["tolerance"], kind_of(*var), "the tolerance");
+    const auto [lo, hi] = values.interval(what["bracket"], "the bracket");
+    const double tol = values.read(what["tolerance"], "the tolerance", false);
     if (!(tol > 0))
       c.fail(what["tolerance"], "expected a tolerance > 0, got `" + what["tolerance"].Scalar() + "`");
     double blo = lo, bhi = hi;
     if (what["bounds"]) {
-      std::tie(blo, bhi) = interval(c, what["bounds"], *var, "the bounds");
+      std::tie(blo, bhi) = values.interval(what["bounds"], "the bounds");
       if (blo > lo || bhi < hi)
         c.fail(what["bounds"], "expected bounds that contain the bracket [" +
-                                   format_value(*var, lo) + ", " + format_value(*var, hi) + "]");
+                                   format_value(proto.variable, lo) + ", " + format_value(proto.variable, hi) + "]");
     }
-    proto.search = {lo, hi, blo, bhi, tol, variable_info(*var).failure_side};
+    proto.search = {lo, hi, blo, bhi, tol, proto.variable.failure_side};
+    key_values = {{lo, what["bracket"][0]}, {hi, what["bracket"][1]}};
+    if (what["bounds"]) {
+      key_values.emplace_back(blo, what["bounds"][0]);
+      key_values.emplace_back(bhi, what["bounds"][1]);
+    }
   } else {
     if (!what["values"]) c.fail(what, "expected `values` for the sweep");
     for (const auto& e : one_or_many(c, what["values"], "the sweep values")) {
-      const double v = positive_quantity(c, e, kind_of(*var), "a sweep value");
+      const double v = values.read(e, "a sweep value");
       if (std::find(proto.sweep_values.begin(), proto.sweep_values.end(), v) !=
           proto.sweep_values.end())
         c.fail(e, "duplicate sweep value `" + e.Scalar() + "`");
       proto.sweep_values.push_back(v);
+      key_values.emplace_back(v, e);
     }
   }
+  if (proto.variable.named) key_values.clear();  // the named variables' values are checked above
+  for (const auto& [k, v] : set)
+    if (k == proto.variable.set_key)
+      c.fail(n["set"] ? n["set"] : what["variable"],
+             "`" + k + "` is the " + (has_search ? "searched" : "swept") + " variable of this series: remove it from `set`");
 
   // Wall types.
   if (!n["wall_type"]) c.fail(n, "series `" + name + "`: expected a `wall_type` (or `none` for debris only)");
@@ -375,7 +535,7 @@ void parse_series_block(const Ctx& c, const YAML::Node& n, StudySpec& study,
     }
     if (t == kNoWall && has_search)
       c.fail(w, "a debris-only series (wall_type none) has no outcome to search: use `sweep`");
-    if (t == kNoWall && *var == Variable::WallThickness)
+    if (t == kNoWall && var.is(Variable::WallThickness))
       c.fail(w, "a debris-only series (wall_type none) has no wall thickness to sweep");
     if (std::find(walls.begin(), walls.end(), t) != walls.end())
       c.fail(w, "wall type `" + t + "` is listed twice");
@@ -386,7 +546,7 @@ void parse_series_block(const Ctx& c, const YAML::Node& n, StudySpec& study,
   std::vector<MatrixAxis> axes;
   for (const auto& vi : all_variables()) {
     const YAML::Node v = n[vi.name];
-    if (vi.variable == *var) {
+    if (var.is(vi.variable)) {
       if (v) c.fail(v, "`" + std::string(vi.name) + "` is the " + (has_search ? "searched" : "swept") +
                            " variable of this series: remove its fixed value");
       continue;
@@ -407,15 +567,25 @@ void parse_series_block(const Ctx& c, const YAML::Node& n, StudySpec& study,
     axes.push_back(std::move(ax));
   }
 
-  // Expand the matrix: wall types × every fixed axis, in file order (the
-  // last axis varies fastest).
-  std::size_t combos = 1;
+  // Expand the matrix: wall types × every fixed axis × every `set` list, in
+  // file order (the last axis varies fastest).
+  std::size_t combos = 1, set_combos = 1;
   for (const auto& ax : axes) combos *= ax.values.size();
+  for (const auto& kv : set) set_combos *= kv.second.size();
   for (const std::string& wall : walls) {
-    for (std::size_t i = 0; i < combos; ++i) {
+    for (std::size_t i = 0; i < combos * set_combos; ++i) {
       SeriesSpec s = proto;
       s.wall_type = wall;
-      std::size_t rest = i;
+      std::size_t set_rest = i % set_combos;
+      std::string set_tags;  // a `set` axis names its value in the series key
+      s.extra_set.assign(set.size(), {});
+      for (std::size_t a = set.size(); a-- > 0;) {
+        const auto& [k, values] = set[a];
+        s.extra_set[a] = {k, values[set_rest % values.size()]};
+        set_rest /= values.size();
+        if (values.size() > 1) set_tags = " " + k + "=" + s.extra_set[a].second + set_tags;
+      }
+      std::size_t rest = i / set_combos;
       for (std::size_t a = axes.size(); a-- > 0;) {
         const YAML::Node& e = axes[a].values[rest % axes[a].values.size()];
         rest /= axes[a].values.size();
@@ -430,9 +600,11 @@ void parse_series_block(const Ctx& c, const YAML::Node& n, StudySpec& study,
         }
       }
       s.key = make_key(s);
+      s.key.insert(s.key.size() - 1, set_tags);
       const std::string id = identity(s);
       auto [it, fresh] = identities.emplace(id, std::make_pair(line, col));
       if (fresh) {
+        check_key_values(c, study.scenario, s, key_values);
         study.series.push_back(std::move(s));
         continue;
       }
@@ -595,7 +767,7 @@ StudySpec parse_study(const std::string& text, const std::string& file, const st
     }
   }
 
-  std::vector<std::pair<std::string, std::string>> study_set;
+  SetValues study_set;
   if (st["set"]) study_set = set_pairs(c, st["set"]);
 
   if (!st["series"]) c.fail(st, "expected `series`: a list of series");
@@ -633,10 +805,9 @@ std::vector<std::string> run_overrides(const SeriesSpec& s, double value) {
   std::vector<std::string> out;
   out.push_back(std::string(kWallTypeSetKey) + "=" + s.wall_type);
   auto put = [&](Variable v, const std::optional<double>& x) {
-    const VariableInfo& i = variable_info(v);
-    const double val = v == s.variable ? value : (x ? *x : NAN);
+    const double val = s.variable.is(v) ? value : (x ? *x : NAN);
     if (std::isnan(val)) return;  // e.g. no wall thickness without a wall
-    out.push_back(std::string(i.set_key) + "=" + si_text(val, i.si_unit));
+    out.push_back(set_option(named_variable(v), val));
   };
   put(Variable::Velocity, s.velocity);
   put(Variable::ProjectileMass, s.projectile_mass);
@@ -644,6 +815,8 @@ std::vector<std::string> run_overrides(const SeriesSpec& s, double value) {
   put(Variable::WallThickness, s.wall_thickness);
   out.push_back(std::string(kResolutionSetKey) + "=" + s.resolution);
   for (const auto& [k, v] : s.extra_set) out.push_back(k + "=" + v);
+  // A scenario key goes last; NaN (the stored provenance, no value yet) leaves it out.
+  if (!s.variable.named && !std::isnan(value)) out.push_back(set_option(s.variable, value));
   return out;
 }
 

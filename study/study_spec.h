@@ -22,6 +22,13 @@
 //           bracket: [2.0 km/s, 4.0 km/s]
 //           tolerance: 0.05 km/s
 //           bounds: [1.0 km/s, 8.0 km/s]  # optional widening limits
+//       - name: calibration
+//         ...
+//         search:                       # any --set key is a variable too
+//           variable: materials.gr_ep.failure.scale
+//           failure: below              # the side of the limit on which the wall fails
+//           bracket: [0.1, 0.4]
+//           tolerance: 0.01
 //       - name: threat
 //         wall_type: none               # debris only: the sensor line without a wall
 //         ...
@@ -32,13 +39,14 @@
 #include <utility>
 #include <vector>
 
+#include "db/store.h"
 #include "study/threshold_search.h"
 
 namespace whipple::study {
 
 enum class Variable { Velocity, ProjectileMass, ShieldThickness, WallThickness };
 
-// The one place that maps a study variable onto the scenario's --set key.
+// The one place that maps a named study variable onto the scenario's --set key.
 struct VariableInfo {
   Variable variable;
   const char* name;          // as written in a study file
@@ -51,6 +59,26 @@ struct VariableInfo {
 const VariableInfo& variable_info(Variable v);
 const std::vector<VariableInfo>& all_variables();
 std::optional<Variable> variable_from_name(std::string_view name);
+
+// What a series searches or sweeps: one of the named variables above, or any
+// key that `whipple simulate --set` accepts (a dotted path into the scenario
+// or its materials, docs/studies.md "Any key as a variable"). A key's values
+// keep the unit the study wrote them in, for display and for the --set text.
+struct StudyVariable {
+  std::optional<Variable> named;  // empty: a scenario key
+  std::string name;               // "velocity", or the key itself
+  std::string set_key;
+  std::string unit;               // display unit: "km/s"; "" for a plain number
+  double unit_si = 1;             // SI value of one `unit`
+  FailureSide failure_side = FailureSide::Above;
+  bool is(Variable v) const { return named && *named == v; }
+};
+StudyVariable named_variable(Variable v);
+// The variable a stored series searches (db::SeriesRecord keeps its unit and side).
+StudyVariable variable_of(const db::SeriesRecord& r);
+// `KEY=VALUE` for `--set`, the value in the variable's own unit at full precision.
+std::string set_option(const StudyVariable& v, double value_si);
+
 inline constexpr const char* kWallTypeSetKey = "wall.type";
 inline constexpr const char* kResolutionSetKey = "resolution";
 inline constexpr const char* kNoWall = "none";
@@ -65,7 +93,7 @@ struct SeriesSpec {
   int line = 0, column = 0;  // the block's position, for messages
   std::string wall_type;
   std::optional<double> wall_thickness, projectile_mass, shield_thickness, velocity;  // SI
-  Variable variable = Variable::Velocity;
+  StudyVariable variable = named_variable(Variable::Velocity);
   bool sweep = false;
   std::vector<double> sweep_values;  // SI, for a sweep
   SearchSettings search;             // for a threshold search
@@ -116,7 +144,8 @@ StudySpec parse_study(const std::string& text, const std::string& file, const st
 std::vector<std::string> run_overrides(const SeriesSpec& s, double value);
 
 // A value in its display unit: "3.25 km/s".
-std::string format_value(Variable v, double value_si);
+std::string format_value(const StudyVariable& v, double value_si);
+inline std::string format_value(Variable v, double value_si) { return format_value(named_variable(v), value_si); }
 
 std::string sha256_hex(std::string_view data);
 

@@ -81,6 +81,12 @@ class YamlDocument {
   // The --set option a node came from, or empty.
   std::string override_of(const YAML::Node& node) const;
 
+  // `--set materials.NAME...` options for a scenario whose materials live in
+  // a file of their own: that file takes them when it is read
+  // (read_scenario_materials).
+  const std::vector<std::string>& material_overrides() const { return material_overrides_; }
+  void set_material_overrides(std::vector<std::string> o) { material_overrides_ = std::move(o); }
+
  private:
   struct Override {
     std::string option;
@@ -92,6 +98,7 @@ class YamlDocument {
   std::string file_;
   YAML::Node root_;
   std::vector<Override> overrides_;
+  std::vector<std::string> material_overrides_;
 };
 
 // "a sequence", "a mapping", "`text`", "nothing" — what a node is, for errors.

@@ -23,6 +23,8 @@ paper:
     thickness: 16 mm               # H_r
     width: 400 mm                  # W_r
     bond: bonded                   # bonded | contact: the hybrid's plate-laminate interface
+    laminate: gr_ep                # the plies' material: gr_ep (Table 2) or gr_ep_calibrated, or any of the materials file
+    plate: aluminium               # the hybrids' plate
   resolution: default              # coarse | default | fine (docs/walls.md "Resolution")
   time:
     end: auto                      # auto: until the verdict is settled (docs/walls.md "End time"); or a fixed time

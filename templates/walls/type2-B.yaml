@@ -6,10 +6,10 @@ layup:
   type: "2-B"
   description: aluminium plate of 1/4 H_r on top, Gr/Ep [0/90]s of 3/4 H_r behind it
   layers:
-    - {name: plate, material: aluminium, fraction: 1/4}
-    - {name: ply1, material: gr_ep, fraction: 3/16, ply_angle: 0}
-    - {name: ply2, material: gr_ep, fraction: 3/16, ply_angle: 90}
-    - {name: ply3, material: gr_ep, fraction: 3/16, ply_angle: 90}
-    - {name: ply4, material: gr_ep, fraction: 3/16, ply_angle: 0}
+    - {name: plate, material: plate, fraction: 1/4}
+    - {name: ply1, material: laminate, fraction: 3/16, ply_angle: 0}
+    - {name: ply2, material: laminate, fraction: 3/16, ply_angle: 90}
+    - {name: ply3, material: laminate, fraction: 3/16, ply_angle: 90}
+    - {name: ply4, material: laminate, fraction: 3/16, ply_angle: 0}
   bonded:
     - [plate, ply1]

@@ -425,6 +425,45 @@ TEST(PaperInput, LoadsAsAScenarioKind) {
   EXPECT_EQ(walls, 9);  // the core |x| < 20 mm, then [20,40], [40,80], [80,160], [160,200] mm each side
 }
 
+// `--set materials.NAME...` reaches the materials file the scenario reads
+// (here the template, named by no `materials:` key), and the layups' roles
+// take the materials `wall.laminate` and `wall.plate` name.
+TEST(PaperInput, MaterialKeysAndLayupRolesReachTheWall) {
+  // The material of the top ply of a wall body.
+  auto ply_of = [](const whipple::study::LoadedScenario& s, const std::string& body) -> const Material& {
+    for (const auto& b : s.spec.bodies)
+      if (b.name == body && !b.layers.empty()) return s.spec.materials.at(b.layers.front().material);
+    throw std::runtime_error("no wall body " + body);
+  };
+  const auto base = whipple::study::load_scenario(kWallYaml, {"resolution=coarse"});
+  const auto weak = whipple::study::load_scenario(kWallYaml, {"resolution=coarse", "materials.gr_ep.failure.scale=0.25"});
+  std::string body;
+  for (const auto& b : base.spec.bodies)
+    if (b.role == BodyRole::Wall) body = b.name;
+  ASSERT_EQ(ply_of(base, body).name, "gr_ep");
+  // Table 2: Xt = 1.45 GPa; all six strengths are scaled by the same factor.
+  EXPECT_DOUBLE_EQ(ply_of(base, body).composite.Xt, 1.45e9);
+  EXPECT_DOUBLE_EQ(ply_of(weak, body).composite.Xt, 0.25 * 1.45e9);
+  EXPECT_DOUBLE_EQ(ply_of(weak, body).composite.S12, 0.25 * ply_of(base, body).composite.S12);
+  EXPECT_DOUBLE_EQ(ply_of(weak, body).composite.Yc, 0.25 * ply_of(base, body).composite.Yc);
+  // The fingerprint sees the option (a checkpoint of the other run is refused).
+  EXPECT_NE(whipple::study::scenario_fingerprint(base), whipple::study::scenario_fingerprint(weak));
+
+  // Type 2-A: the plies from the laminate role, the plate from the plate role.
+  const auto swapped = whipple::study::load_scenario(
+      kWallYaml, {"resolution=coarse", "wall.type=2-A", "wall.laminate=aluminium", "wall.plate=gr_ep"});
+  const auto in = paper_input({"wall.type=2-A", "wall.laminate=aluminium", "wall.plate=gr_ep"});
+  for (const auto& l : in.params.wall.layers)
+    EXPECT_EQ(in.params.materials[l.material].name, l.name == "plate" ? "gr_ep" : "aluminium") << l.name;
+  (void)swapped;
+  try {
+    paper_input({"wall.laminate=gr_epp"});
+    ADD_FAILURE() << "an unknown laminate was accepted";
+  } catch (const whipple::study::InputError& e) {
+    EXPECT_NE(e.message().find("did you mean `gr_ep`"), std::string::npos) << e.what();
+  }
+}
+
 TEST(PaperInput, UnknownWallTypeNamesTheOptionAndTheKnownTypes) {
   try {
     paper_input({"wall.type=4-C"});

@@ -134,7 +134,7 @@ TEST(Store, MigrationFromVersion2KeepsOldRowsWithImpulseAbsent) {
     EXPECT_FALSE(ro.series_of_study(1).at(0).i_max_b.has_value());
   }
   Store s = Store::open(t.path, OpenMode::ReadWrite);
-  EXPECT_EQ(s.schema_version(), 3);
+  EXPECT_EQ(s.schema_version(), latest_schema_version());
   // The run keeps its id, value, outcome and Ê_max; Î_max is absent (NULL), not 0.
   const auto runs = s.runs_of_series(1);
   ASSERT_EQ(runs.size(), 1u);
@@ -150,6 +150,10 @@ TEST(Store, MigrationFromVersion2KeepsOldRowsWithImpulseAbsent) {
   EXPECT_DOUBLE_EQ(*se.e_max_b, 715000.0);
   EXPECT_FALSE(se.i_max_b.has_value());
   EXPECT_FALSE(se.i_max_overlap);
+  // Version 4 gave the named velocity its unit and side.
+  EXPECT_EQ(se.variable_unit, "km/s");
+  EXPECT_DOUBLE_EQ(se.variable_unit_si, 1e3);
+  EXPECT_EQ(se.failure_side, "above");
   // The views show the new columns, the old values in display units.
   const Table v = s.select_view("runs_view", {{"run_id", "=", std::int64_t{7}}});
   ASSERT_EQ(v.rows.size(), 1u);
@@ -163,6 +167,49 @@ TEST(Store, MigrationFromVersion2KeepsOldRowsWithImpulseAbsent) {
   EXPECT_TRUE(std::holds_alternative<std::monostate>(col("i_max_kN_s_m2")));
   // The next run of the series continues its sequence.
   EXPECT_EQ(s.start_run(1, 3500.0, "/r2", "h", "", "t", "h", "c").seq, 2);
+}
+
+// A series over a scenario key keeps the unit its values are shown in, and
+// limits_view shows its threshold in that unit: a strength scale as a plain
+// number, a width in mm (schema version 4).
+TEST(Store, AKeySeriesShowsItsThresholdInItsOwnUnit) {
+  TempDb t;
+  Store s = Store::open(t.path, OpenMode::ReadWrite);
+  std::int64_t study = 0;
+  make_series(s, &study);
+  SeriesRecord r;
+  r.study_id = study;
+  r.key = "scale";
+  r.kind = "threshold";
+  r.wall_type = "1";
+  r.variable = "materials.gr_ep.failure.scale";
+  r.variable_unit = "";
+  r.variable_unit_si = 1;
+  r.failure_side = "below";
+  r.bracket_lo = 0.1;
+  r.bracket_hi = 0.4;
+  r.bound_lo = 0.1;
+  r.bound_hi = 0.4;
+  r.tolerance = 0.01;
+  r.resolution = "default";
+  r.inputs_json = "{}";
+  const std::int64_t id = s.ensure_series(r);
+  SeriesRecord back;
+  for (const auto& x : s.series_of_study(study))
+    if (x.id == id) back = x;
+  EXPECT_EQ(back.variable, r.variable);
+  EXPECT_EQ(back.failure_side, "below");
+  EXPECT_DOUBLE_EQ(back.variable_unit_si, 1.0);
+  back.state = "converged";
+  back.threshold = 0.2125;
+  back.threshold_uncertainty = 0.0125;
+  s.write_series_result(back);
+  const Table v = s.select_view("limits_view", {{"series", "=", std::string("scale")}});
+  ASSERT_EQ(v.rows.size(), 1u);
+  for (std::size_t c = 0; c < v.columns.size(); ++c) {
+    if (v.columns[c] == "threshold_display") EXPECT_DOUBLE_EQ(std::get<double>(v.rows[0][c]), 0.2125);
+    if (v.columns[c] == "threshold_unit") EXPECT_EQ(std::get<std::string>(v.rows[0][c]), "");
+  }
 }
 
 TEST(Store, CheckRunsLiveBesideTheSeriesRunsAtTheSameValue) {

@@ -87,7 +87,7 @@ TEST(StudySpec, Table3CaseATemplate) {
   EXPECT_DOUBLE_EQ(*a.projectile_mass, 0.011);   // 0.11 g/cm = 0.011 kg/m
   EXPECT_DOUBLE_EQ(*a.shield_thickness, 1.4e-3);
   EXPECT_FALSE(a.velocity.has_value());           // searched
-  EXPECT_EQ(a.variable, Variable::Velocity);
+  EXPECT_EQ(a.variable.named, Variable::Velocity);
   EXPECT_DOUBLE_EQ(a.search.lo, 2000);            // Table 3: 2.0 - 4.0 km/s
   EXPECT_DOUBLE_EQ(a.search.hi, 4000);
   EXPECT_EQ(a.search.failure_side, FailureSide::Above);
@@ -98,13 +98,13 @@ TEST(StudySpec, Table3CasesBAndCTemplates) {
   Tree t;
   const StudySpec b = t.parse_template("table3_case_b.yaml");
   ASSERT_EQ(b.series.size(), 1u);
-  EXPECT_EQ(b.series[0].variable, Variable::ProjectileMass);
+  EXPECT_EQ(b.series[0].variable.named, Variable::ProjectileMass);
   EXPECT_DOUBLE_EQ(b.series[0].search.lo, 0.0028);  // 0.028 g/cm
   EXPECT_DOUBLE_EQ(b.series[0].search.hi, 0.011);   // 0.11 g/cm
   EXPECT_DOUBLE_EQ(*b.series[0].velocity, 4000);
   const StudySpec c = t.parse_template("table3_case_c.yaml");
   ASSERT_EQ(c.series.size(), 1u);
-  EXPECT_EQ(c.series[0].variable, Variable::ShieldThickness);
+  EXPECT_EQ(c.series[0].variable.named, Variable::ShieldThickness);
   EXPECT_DOUBLE_EQ(c.series[0].search.lo, 1.4e-3);
   EXPECT_DOUBLE_EQ(c.series[0].search.hi, 4.0e-3);
   EXPECT_EQ(c.series[0].search.failure_side, FailureSide::Below);  // thicker shield protects
@@ -293,4 +293,149 @@ TEST(StudySpec, ValidBaseFileParses) {
   ASSERT_EQ(s.series.size(), 1u);
   EXPECT_EQ(s.max_attempts, 3);
   EXPECT_EQ(s.series[0].resolution, "default");
+}
+
+// --- any scenario key as a variable ------------------------------------------
+
+namespace {
+// A series of the paper's scenario (the real template: a key is checked by
+// reading it) whose search or sweep block is `block`.
+std::string key_study(const std::string& block) {
+  const std::string scenario = (fs::path(WHIPPLE_TEST_SOURCE_DIR) / "templates" / "paper" / "wall.yaml").string();
+  return "study:\n  name: k\n  scenario: " + scenario +
+         "\n  series:\n    - name: s\n      wall_type: 1\n      wall_thickness: 16 mm\n"
+         "      projectile_mass: 0.11 g/cm\n      shield_thickness: 1.4 mm\n      velocity: 4 km/s\n" +
+         block;
+}
+}  // namespace
+
+// The laminate's strength scale searched as a plain number: it keeps its
+// own name, fails below its limit as written, and reaches the run as the
+// last --set option, in the unit the study wrote.
+TEST(StudySpec, AScenarioKeyIsAVariableWithTheUnitItWasWrittenIn) {
+  Tree t;
+  const StudySpec s = t.parse(key_study(
+      "      search:\n        variable: materials.gr_ep.failure.scale\n        failure: below\n"
+      "        bracket: [0.1, 0.4]\n        tolerance: 0.01\n"));
+  ASSERT_EQ(s.series.size(), 1u);
+  const SeriesSpec& k = s.series[0];
+  EXPECT_FALSE(k.variable.named.has_value());
+  EXPECT_EQ(k.variable.name, "materials.gr_ep.failure.scale");
+  EXPECT_EQ(k.variable.unit, "");
+  EXPECT_EQ(k.search.failure_side, FailureSide::Below);
+  EXPECT_DOUBLE_EQ(k.search.lo, 0.1);
+  EXPECT_DOUBLE_EQ(k.search.tolerance, 0.01);
+  const auto ov = run_overrides(k, 0.25);
+  EXPECT_EQ(ov.front(), "wall.type=1");
+  EXPECT_EQ(ov.back(), "materials.gr_ep.failure.scale=0.25");
+  // The named values are still all passed (and read back exactly).
+  EXPECT_EQ(ov[1], "velocity=4000m/s");
+  EXPECT_EQ(format_value(k.variable, 0.25), "0.25");
+
+  // A key with a dimension keeps the unit of its first value: a sweep of the
+  // wall's width in mm is passed in mm and shown in mm.
+  const StudySpec w = t.parse(key_study("      sweep: {variable: wall.width, values: [200 mm, 0.3 m]}\n"));
+  const SeriesSpec& ws = w.series.at(0);
+  EXPECT_EQ(ws.variable.unit, "mm");
+  EXPECT_DOUBLE_EQ(ws.sweep_values[1], 0.3);
+  EXPECT_EQ(run_overrides(ws, 0.3).back(), "wall.width=300mm");
+  EXPECT_EQ(format_value(ws.variable, 0.3), "300 mm");
+
+  // The store keeps what the series needs: the record gives the variable,
+  // its unit and side back, and the run command with it.
+  const whipple::db::SeriesRecord r = to_record(s, k, 0);
+  EXPECT_EQ(r.variable, "materials.gr_ep.failure.scale");
+  EXPECT_EQ(r.failure_side, "below");
+  EXPECT_EQ(search_settings(r).failure_side, FailureSide::Below);
+  // A key may change the wall itself: its runs share no wall's load.
+  EXPECT_FALSE(search_settings(r).guided);
+  EXPECT_EQ(run_overrides(stored_inputs(r).spec, 0.25), ov);
+  const whipple::db::SeriesRecord rw = to_record(w, ws, 0);
+  EXPECT_EQ(rw.variable_unit, "mm");
+  EXPECT_DOUBLE_EQ(rw.variable_unit_si, 1e-3);
+}
+
+// A key is checked when the study is read: the scenario itself refuses an
+// unknown path, a value of the wrong dimension or out of its range, and the
+// error is at the study's line and column.
+TEST(StudySpec, AScenarioKeyIsCheckedWhenTheStudyIsRead) {
+  Tree t;
+  struct Case {
+    const char* what;
+    std::string block;
+    const char* at;  // the error's position: this text's first occurrence in the block's last line
+    const char* expected;
+  };
+  const std::vector<Case> cases = {
+      {"unknown path", "      search: {variable: materials.gr_ep.failur.scale, failure: below, bracket: [0.1, 0.4], tolerance: 0.01}\n",
+       "0.1,", "has no key `failur` (did you mean `failure`?)"},
+      {"wrong dimension", "      search: {variable: materials.gr_ep.failure.scale, failure: below, bracket: [0.1 mm, 0.4 mm], tolerance: 0.01 mm}\n",
+       "0.1 mm", "expected a plain number"},
+      {"out of range", "      search: {variable: materials.gr_ep.failure.scale, failure: below, bracket: [-0.1, 0.4], tolerance: 0.01}\n",
+       "-0.1", "must be positive"},
+      {"units that disagree", "      sweep: {variable: wall.width, values: [200 mm, 3 km/s]}\n", "3 km/s",
+       "in the unit of `wall.width`'s first value"},
+      {"no failure side", "      search: {variable: materials.gr_ep.failure.scale, bracket: [0.1, 0.4], tolerance: 0.01}\n",
+       "{", "needs `failure: above` or `failure: below`"},
+      {"a named variable by its key", "      search: {variable: shield.thickness, bracket: [1 mm, 2 mm], tolerance: 0.1 mm}\n",
+       "shield.", "write `variable: shield_thickness`"},
+      {"a misspelt named variable", "      sweep: {variable: velocty, values: [3 km/s]}\n", "velocty",
+       "did you mean `velocity`"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.what);
+    try {
+      t.parse(key_study(c.block));
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.line(), 11) << e.what();
+      EXPECT_EQ(e.column(), static_cast<int>(c.block.find(c.at)) + 1) << e.what();
+      EXPECT_NE(e.message().find(c.expected), std::string::npos) << e.what();
+    }
+  }
+  // The key given a fixed value in `set` as well is refused (at the `set`).
+  try {
+    t.parse(key_study("      set: {wall.width: 300 mm}\n      sweep: {variable: wall.width, values: [200 mm]}\n"));
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 11) << e.what();
+    EXPECT_NE(e.message().find("remove it from `set`"), std::string::npos) << e.what();
+  }
+}
+
+// A list in `set` is a matrix axis: one series per value, each named by it,
+// so one study compares two laminates point by point.
+TEST(StudySpec, AListInSetMakesOneSeriesPerValue) {
+  Tree t;
+  const StudySpec s = t.parse(key_study(
+      "      set: {wall.laminate: [gr_ep, aluminium], sensor.bin_width: 1 mm}\n"
+      "      search: {variable: materials.gr_ep.failure.scale, failure: below, bracket: [0.1, 0.4], tolerance: 0.01}\n"));
+  ASSERT_EQ(s.series.size(), 2u);
+  EXPECT_NE(s.series[0].key, s.series[1].key);
+  EXPECT_NE(s.series[0].key.find("wall.laminate=gr_ep]"), std::string::npos) << s.series[0].key;
+  EXPECT_NE(s.series[1].key.find("wall.laminate=aluminium]"), std::string::npos) << s.series[1].key;
+  // A single value names nothing in the key: keys of studies without lists stay as they were.
+  EXPECT_EQ(s.series[0].key.find("bin_width"), std::string::npos);
+  const auto ov = run_overrides(s.series[1], 0.2);
+  EXPECT_NE(std::find(ov.begin(), ov.end(), "wall.laminate=aluminium"), ov.end());
+  EXPECT_NE(std::find(ov.begin(), ov.end(), "sensor.bin_width=1 mm"), ov.end());
+}
+
+// The calibration template: the laminate's strength scale searched at 3 and
+// at 4 km/s on the paper's Type 1 16 mm wall at the default preset, to 0.01
+// (5 % of a scale of 0.2); the wall fails below each limit.
+TEST(StudySpec, CalibrateLaminateTemplate) {
+  // Read against the real paper template: its key is checked by reading it.
+  const StudySpec s = load_study(std::string(WHIPPLE_TEST_SOURCE_DIR) + "/templates/studies/calibrate_laminate.yaml");
+  ASSERT_EQ(s.series.size(), 2u);
+  EXPECT_DOUBLE_EQ(*s.series[0].velocity, 3000.0);
+  EXPECT_DOUBLE_EQ(*s.series[1].velocity, 4000.0);
+  for (const auto& k : s.series) {
+    EXPECT_EQ(k.variable.name, "materials.gr_ep.failure.scale");
+    EXPECT_EQ(k.search.failure_side, FailureSide::Below);
+    EXPECT_DOUBLE_EQ(k.search.tolerance, 0.01);
+    EXPECT_EQ(k.resolution, "default");
+    EXPECT_EQ(k.wall_type, "1");
+    EXPECT_DOUBLE_EQ(*k.wall_thickness, 16e-3);
+  }
 }
