@@ -1,4 +1,5 @@
 #include "reports/report.h"
+#include "reports/numbers.h"
 #include "reports/vtu_frames.h"
 
 #include "db/limits.h"
@@ -15,6 +16,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <regex>
 #include <set>
 #include <sstream>
 
@@ -106,6 +108,68 @@ std::string label_of(const db::SeriesRecord& s) {
   return l;
 }
 
+// The value a series' runs give `key` with --set (its stored inputs), or "".
+std::string set_value(const db::SeriesRecord& s, const std::string& key) {
+  try {
+    const YAML::Node n = YAML::Load(s.inputs_json);
+    for (const auto& e : n["set"]) {
+      const std::string kv = e.as<std::string>("");
+      if (kv.rfind(key + "=", 0) == 0) return kv.substr(key.size() + 1);
+    }
+  } catch (const YAML::Exception&) {
+  }
+  return "";
+}
+
+// The laminate a series' wall is made of, as every legend and table names
+// it: Table 2's unless the series sets another, and a calibrated one says so
+// (docs/reports.md "Labels").
+std::string laminate_of(const db::SeriesRecord& s) {
+  if (s.wall_type == "none") return "";
+  std::string m = set_value(s, "wall.laminate");
+  if (m.empty()) m = "gr_ep";
+  std::string t = m == "gr_ep" ? "Gr/Ep of Table 2" : m;
+  if (m.find("calibrated") != std::string::npos) t += " (CALIBRATED, not Table 2)";
+  if (!s.variable.empty() && s.variable.rfind("materials.", 0) == 0) t += ", " + s.variable + " searched";
+  for (const char* key : {"materials.gr_ep.failure.scale"}) {
+    const std::string v = set_value(s, key);
+    if (!v.empty()) t += ", strengths × " + v;
+  }
+  return t;
+}
+
+// Text from the data inside a gnuplot label: enhanced mode reads _ ^ { } @ & ~
+// as markup, and the label sits in single quotes.
+std::string gp_text(const std::string& t) {
+  std::string o;
+  for (char c : t) {
+    if (c == '_' || c == '^' || c == '{' || c == '}' || c == '@' || c == '&' || c == '~') o += "\\";
+    if (c == '\'') o += '\'';
+    o += c;
+  }
+  return o;
+}
+
+std::string series_title(const db::SeriesRecord& s);
+
+// The curve a series belongs to on a chart against wall thickness: the series'
+// words without its thickness.
+std::string curve_of(const db::SeriesRecord& s) {
+  db::SeriesRecord r = s;
+  r.wall_thickness_m.reset();
+  return series_title(r);
+}
+
+// What a series is, in words: "wall 1, 2 mm, coarse, Gr/Ep of Table 2".
+std::string series_title(const db::SeriesRecord& s) {
+  std::string t = s.wall_type == "none" ? "debris only" : "wall " + s.wall_type;
+  if (s.wall_thickness_m && s.wall_type != "none") t += ", " + plain_number(*s.wall_thickness_m * 1e3) + " mm";
+  t += ", " + s.resolution;
+  const std::string lam = laminate_of(s);
+  if (!lam.empty()) t += ", " + lam;
+  return t;
+}
+
 void write_file(const fs::path& p, const std::string& text) {
   std::ofstream f(p, std::ios::binary);
   f << text;
@@ -154,9 +218,8 @@ void render(const fs::path& dir, const Chart& c, const std::string& dat, const s
 Chart chart_emax(const fs::path& dir, const SeriesSummary& s) {
   const Axis a = axis_of(s.rec);
   Chart c{"emax_" + label_of(s.rec),
-          "Ê_{max} against " + std::string(a.label) + ", series " + label_of(s.rec) + " (wall " +
-              s.rec.wall_type + ")",
-          "Ê_max of each run of series " + label_of(s.rec) + " (" + s.rec.key +
+          "Ê_{max} against " + gp_text(a.label) + ", series " + label_of(s.rec) + " (" + gp_text(series_title(s.rec)) + ")",
+          "Ê_max of each run of series " + label_of(s.rec) + " (" + series_title(s.rec) + "; " + s.rec.key +
               "): perforated runs as crosses, not perforated as open circles; Ê_max,b as the dashed line."};
   std::ostringstream d;
   d << "# series " << label_of(s.rec) << " " << s.rec.key << "\n"
@@ -167,7 +230,7 @@ Chart chart_emax(const fs::path& dir, const SeriesSummary& s) {
       << (db::counts_as_failure(s.rec, r.outcome) ? 1 : 0) << " " << r.outcome << " " << r.id << "\n";
   }
   std::ostringstream b;
-  b << "set xlabel \"" << a.label << " (" << a.unit << ")\"\n"
+  b << "set xlabel \"" << gp_text(a.label) << (*a.unit ? std::string(" (") + a.unit + ")" : std::string()) << "\"\n"
     << "set ylabel \"Ê_{max} (MJ/m^2)\"\nset offsets graph 0.05, graph 0.05, graph 0.1, graph 0.1\n";
   if (s.e_max_b.value) b << "EB = " << num(*s.e_max_b.value * kE, "%.10g") << "\n";
   b << "plot '" << c.name << ".dat' using 1:($3==1?$2:1/0) with points pt 2 ps 1.6 lw 2 lc rgb '#c00000'"
@@ -219,7 +282,7 @@ Chart chart_by_wall(const fs::path& dir, Chart c, const std::string& ylabel,
     d << "# wall type " << wall << "\n";
     for (const auto& p : sorted) d << num(p[0], "%.10g") << " " << num(p[1], "%.10g") << " " << num(p[2], "%.10g") << "\n";
     b << (i > 0 ? ", \\\n     " : "") << "'" << c.name << ".dat' index " << i
-      << " using 1:2:3 with yerrorlines lw 2 pt 7 title 'wall " << wall << "'";
+      << " using 1:2:3 with yerrorlines lw 2 pt 7 title '" << gp_text(wall) << "'";
     ++i;
   }
   b << "\n";
@@ -242,7 +305,7 @@ std::optional<Chart> chart_profile(const fs::path& dir, const SeriesSummary& s) 
   }
   if (ps.empty()) return std::nullopt;
   const Axis a = axis_of(s.rec);
-  Chart c{"profile_" + label_of(s.rec), "Ê(x) along the wall, series " + label_of(s.rec),
+  Chart c{"profile_" + label_of(s.rec), "Ê(x) along the wall, series " + label_of(s.rec) + " (" + gp_text(series_title(s.rec)) + ")",
           "Fluence Ê(x) along the wall for the runs of series " + label_of(s.rec) +
               " that define its Ê_max,b bracket, averaged over the sensor's averaging width (the curve whose "
               "maximum is Ê_max) where the runs record it."};
@@ -283,34 +346,54 @@ std::optional<Chart> chart_profile(const fs::path& dir, const SeriesSummary& s) 
   return c;
 }
 
-// Threshold projectile mass against impact velocity: the ballistic-limit
-// curve of mass series, one curve per wall (type and thickness).
-std::optional<Chart> chart_mass_limit(const fs::path& dir, const std::vector<SeriesSummary>& ss) {
-  std::map<std::string, std::vector<std::array<double, 3>>> rows;
-  for (const auto& s : ss)
-    if (s.rec.variable == "projectile_mass" && s.rec.threshold && s.rec.velocity_m_per_s) {
-      const std::string wall = s.rec.wall_type == "none" || !s.rec.wall_thickness_m
-                                   ? s.rec.wall_type
-                                   : s.rec.wall_type + ", " + num(*s.rec.wall_thickness_m * 1e3, "%.4g") + " mm";
-      rows[wall].push_back({*s.rec.velocity_m_per_s * 1e-3, *s.rec.threshold * 10.0,  // kg/m -> g/cm
-                            s.rec.threshold_uncertainty.value_or(0) * 10.0});
+// The ballistic-limit curve, the field's own chart: critical projectile mass
+// against impact velocity, one curve per wall (type, thickness, preset,
+// laminate). A mass series gives a point at its fixed velocity with the
+// mass's uncertainty; a velocity series one at its fixed mass with the
+// velocity's. Drawn where some wall has points at two velocities or more;
+// else nullopt and `why` says what there is.
+std::optional<Chart> chart_ballistic_limit(const fs::path& dir, const std::vector<SeriesSummary>& ss, std::string& why) {
+  std::map<std::string, std::vector<std::array<double, 4>>> rows;  // (V km/s, m′ g/cm, dV, dm′)
+  std::map<std::string, std::string> searched;  // per wall, its one limit in words
+  for (const auto& s : ss) {
+    const auto& r = s.rec;
+    if (!r.threshold || r.wall_type == "none") continue;
+    const double u = r.threshold_uncertainty.value_or(0);
+    if (r.variable == "projectile_mass" && r.velocity_m_per_s) {
+      rows[series_title(r)].push_back({*r.velocity_m_per_s * 1e-3, *r.threshold * 10.0, 0, u * 10.0});  // kg/m -> g/cm
+      searched[series_title(r)] = "critical mass " + with_uncertainty(*r.threshold * 10.0, u * 10.0, "g/cm") + " at " +
+                                  plain_number(*r.velocity_m_per_s * 1e-3) + " km/s";
+    } else if (r.variable == "velocity" && r.projectile_mass_kg_per_m) {
+      rows[series_title(r)].push_back({*r.threshold * 1e-3, *r.projectile_mass_kg_per_m * 10.0, u * 1e-3, 0});
+      searched[series_title(r)] = "critical velocity " + with_uncertainty(*r.threshold * 1e-3, u * 1e-3, "km/s") +
+                                  " at " + plain_number(*r.projectile_mass_kg_per_m * 10.0) + " g/cm";
     }
+  }
+  why.clear();
   if (rows.empty()) return std::nullopt;
-  Chart c{"threshold_mass_vs_velocity", "Threshold projectile mass against impact velocity",
-          "Ballistic-limit curve: the threshold projectile mass of mass series against their impact velocity, "
-          "one curve per wall."};
+  std::size_t most = 0;
+  for (const auto& [wall, pts] : rows) most = std::max(most, pts.size());
+  if (most < 2) {
+    for (const auto& [wall, pts] : rows) why += (why.empty() ? "" : "; ") + wall + ": one limit, " + searched[wall];
+    return std::nullopt;
+  }
+  Chart c{"threshold_mass_vs_velocity", "Ballistic-limit curve: critical projectile mass against impact velocity",
+          "Ballistic-limit curves: the critical projectile mass against the impact velocity, one curve per wall, from "
+          "the series that search the projectile mass (vertical bars: its uncertainty) or the velocity (horizontal "
+          "bars). Above a curve the wall is perforated."};
   std::ostringstream d, b;
-  d << "# velocity[km/s] threshold_mass[g/cm] uncertainty[g/cm]; one block per wall\n";
-  b << "set xlabel 'impact velocity (km/s)'\nset ylabel \"threshold projectile mass (g/cm)\"\n"
+  d << "# velocity[km/s] critical_mass[g/cm] velocity_uncertainty[km/s] mass_uncertainty[g/cm]; one block per wall\n";
+  b << "set xlabel 'impact velocity (km/s)'\nset ylabel \"critical projectile mass (g/cm)\"\n"
     << "set offsets graph 0.05, graph 0.05, graph 0.1, graph 0.1\nplot ";
   int i = 0;
   for (auto& [wall, pts] : rows) {
     std::sort(pts.begin(), pts.end());
     if (i > 0) d << "\n\n";
     d << "# wall " << wall << "\n";
-    for (const auto& p : pts) d << num(p[0], "%.10g") << " " << num(p[1], "%.10g") << " " << num(p[2], "%.10g") << "\n";
+    for (const auto& p : pts)
+      d << num(p[0], "%.10g") << " " << num(p[1], "%.10g") << " " << num(p[2], "%.10g") << " " << num(p[3], "%.10g") << "\n";
     b << (i > 0 ? ", \\\n     " : "") << "'" << c.name << ".dat' index " << i
-      << " using 1:2:3 with yerrorlines lw 2 pt 7 title 'wall " << wall << "'";
+      << " using 1:2:3:4 with xyerrorlines lw 2 pt 7 title '" << gp_text(wall) << "'";
     ++i;
   }
   b << "\n";
@@ -432,12 +515,12 @@ bool fixed_matches(const std::optional<double>& series, const std::optional<doub
   return !threat || (series && close_to(*series, *threat));
 }
 
-std::string mm(double m) { return num(m * 1e3, "%.4g") + " mm"; }
+std::string mm(double m) { return plain_number(m * 1e3) + " mm"; }
 
 std::string answer_text(const DesignAnswer& a) {
   if (!a.covered) return "—";
   if (a.upper_bound) return "≤ " + mm(a.thickness_m);
-  return mm(a.thickness_m) + " ± " + num(a.uncertainty_m * 1e3, "%.2g") + " mm";
+  return with_uncertainty(a.thickness_m * 1e3, a.uncertainty_m * 1e3, "mm");
 }
 
 }  // namespace
@@ -626,7 +709,7 @@ std::string percent(const std::optional<double>& x) {
 std::string metric_cell(const SeriesSummary& s, const MetricInfo& m) {
   const db::Separation& x = s.*m.member;
   if (!x.value) return "—";
-  std::string t = num(*x.value * m.scale) + " ± " + num(*x.half_gap * m.scale, "%.3g");
+  std::string t = with_uncertainty(*x.value * m.scale, *x.half_gap * m.scale);
   if (x.overlap) t += std::string(" (OVERLAP: ") + m.quantity + " does not separate P from NP)";
   return t;
 }
@@ -655,17 +738,17 @@ std::string check_cell(const db::ResolutionCheck& c) {
 std::string threshold_cell(const db::SeriesRecord& r) {
   const Axis a = axis_of(r);
   if (!r.threshold) return "—";
-  return num(*r.threshold * a.scale) + " ± " + num(r.threshold_uncertainty.value_or(0) * a.scale, "%.3g") + " " + a.unit;
+  return with_uncertainty(*r.threshold * a.scale, r.threshold_uncertainty.value_or(0) * a.scale, a.unit);
 }
 
 TextTable series_table(const std::vector<SeriesSummary>& ss) {
-  TextTable t{{"series", "key", "wall", "variable", "state", "threshold", "Ê_max,b (MJ/m²)", "Î_max,b (kN s/m²)",
-               "separates", "resolution check", "completed runs"},
+  TextTable t{{"series", "what", "variable", "state", "threshold", "Ê_max,b (MJ/m²)", "Î_max,b (kN s/m²)",
+               "separates", "resolution check", "completed runs", "key"},
               {}};
   for (const auto& s : ss)
-    t.rows.push_back({label_of(s.rec), s.rec.key, s.rec.wall_type, s.rec.variable, s.rec.state, threshold_cell(s.rec),
+    t.rows.push_back({label_of(s.rec), series_title(s.rec), s.rec.variable, s.rec.state, threshold_cell(s.rec),
                       metric_cell(s, kEMaxB), metric_cell(s, kIMaxB), separates_cell(s), check_cell(s.check),
-                      std::to_string(s.runs.size())});
+                      std::to_string(s.runs.size()), s.rec.key});
   return t;
 }
 
@@ -676,12 +759,12 @@ std::string verdict_cell(const db::SeriesRecord& rec, const std::optional<double
   auto outcome = [](const std::optional<db::RunRecord>& r) {
     return r && r->state == "completed" ? r->outcome : std::string("…");
   };
-  return num(*value * a.scale) + " " + a.unit + ": " + outcome(at) + " → " + outcome(finer);
+  return plain_number(*value * a.scale) + " " + a.unit + ": " + outcome(at) + " → " + outcome(finer);
 }
 
 std::string moved_cell(const db::Separation& from, const db::Separation& to, const std::optional<double>& change,
                        const MetricInfo& m) {
-  auto v = [&](const db::Separation& x) { return x.value ? num(*x.value * m.scale, "%.4g") : std::string("—"); };
+  auto v = [&](const db::Separation& x) { return x.value ? plain_number(*x.value * m.scale) : std::string("—"); };
   return v(from) + " → " + v(to) + " " + m.unit + " (" + percent(change) + ")";
 }
 
@@ -783,10 +866,27 @@ void common_settings(std::vector<std::string>& common, bool& have, const std::st
   const std::set<std::string> ws(w.begin(), w.end());
   std::erase_if(common, [&](const std::string& x) { return !ws.count(x); });
 }
+// A command as people read it: the values a run was given in full precision
+// (`projectile.mass=0.011000000000000001kg/m`, the double that 0.11 g/cm is)
+// shown to 15 digits (`0.011kg/m`); runs.csv keeps the exact text.
+std::string readable(const std::string& cmd) {
+  static const std::regex long_number(R"([-+]?[0-9]*\.[0-9]{12,}(e[-+]?[0-9]+)?)");
+  std::string out;
+  auto at = cmd.cbegin();
+  for (std::sregex_iterator it(cmd.begin(), cmd.end(), long_number), end; it != end; ++it) {
+    out.append(at, cmd.cbegin() + it->position());
+    char b[32];
+    std::snprintf(b, sizeof b, "%.15g", std::strtod(it->str().c_str(), nullptr));
+    out += b;
+    at = cmd.cbegin() + it->position() + it->length();
+  }
+  out.append(at, cmd.cend());
+  return out;
+}
 std::string join_words(const std::vector<std::string>& w) {
   std::string o;
   for (const auto& x : w) o += (o.empty() ? "" : " ") + x;
-  return o;
+  return readable(o);
 }
 
 // Key/value rows of the provenance section.
@@ -833,6 +933,231 @@ std::vector<std::pair<std::string, std::string>> provenance(const db::StudyRecor
           {"series", std::to_string(ss.size())},
           {"report written", db::utc_now_iso8601()},
           {"report written by", opt.generator_version}};
+}
+
+// A chart left out because its x axis would hold fewer than two values: the
+// report gives its content as a table row instead.
+struct Skipped {
+  std::string chart, what;
+};
+
+std::vector<Chart> draw_charts(const fs::path& tmp, const std::vector<SeriesSummary>& ss, std::vector<Skipped>& skipped) {
+  std::vector<Chart> charts;
+  // Figure 5 per series: Ê_max of each run against the searched variable.
+  for (const auto& s : ss) {
+    std::set<double> xs;
+    const db::RunRecord* one = nullptr;
+    for (const auto& r : s.runs)
+      if (r.e_max) xs.insert(r.value), one = &r;
+    if (xs.size() >= 2) {
+      charts.push_back(chart_emax(tmp, s));
+    } else if (one) {
+      const Axis a = axis_of(s.rec);
+      skipped.push_back({"emax_" + label_of(s.rec), "series " + label_of(s.rec) + " (" + series_title(s.rec) +
+                                                        "): one run, " + plain_number(one->value * a.scale) + " " +
+                                                        a.unit + ", " + one->outcome + ", Ê_max " +
+                                                        plain_number(*one->e_max * kE) + " MJ/m²"});
+    }
+  }
+  // Figure 6 and its twin: one point per series.
+  for (const MetricInfo* m : {&kEMaxB, &kIMaxB}) {
+    std::vector<const SeriesSummary*> with;
+    for (const auto& s : ss)
+      if ((s.*m->member).value) with.push_back(&s);
+    if (with.size() >= 2) {
+      if (auto c = chart_metric_b(tmp, ss, *m)) charts.push_back(*c);
+    } else if (with.size() == 1) {
+      const db::Separation& x = (*with[0]).*m->member;
+      skipped.push_back({m->chart, std::string("one series has ") + m->text + ": " + label_of(with[0]->rec) + " (" +
+                                       series_title(with[0]->rec) + "), " +
+                                       with_uncertainty(*x.value * m->scale, *x.half_gap * m->scale, m->unit) +
+                                       (x.overlap ? std::string(" (OVERLAP: ") + m->quantity + " does not separate P from NP)" : "")});
+    }
+  }
+  // Figure 7 and the threshold velocity, per curve against wall thickness.
+  std::map<std::string, std::vector<std::array<double, 3>>> fig7, vlim;
+  for (const auto& s : ss) {
+    if (s.rec.wall_type == "none" || !s.rec.wall_thickness_m) continue;
+    const double t = *s.rec.wall_thickness_m * 1e3;
+    if (s.e_max_b.value) fig7[curve_of(s.rec)].push_back({t, *s.e_max_b.value * kE, *s.e_max_b.half_gap * kE});
+    if (s.rec.variable == "velocity" && s.rec.threshold)
+      vlim[curve_of(s.rec)].push_back({t, *s.rec.threshold * 1e-3, s.rec.threshold_uncertainty.value_or(0) * 1e-3});
+  }
+  auto by_wall = [&](const std::map<std::string, std::vector<std::array<double, 3>>>& rows, Chart c,
+                     const std::string& ylabel, const std::string& what, const std::string& unit) {
+    if (rows.empty()) return;
+    std::size_t most = 0;
+    for (const auto& [curve, pts] : rows) {
+      std::set<double> ts;
+      for (const auto& p : pts) ts.insert(p[0]);
+      most = std::max(most, ts.size());
+    }
+    if (most >= 2) {
+      charts.push_back(chart_by_wall(tmp, c, ylabel, rows));
+      return;
+    }
+    std::string text;
+    for (const auto& [curve, pts] : rows)
+      text += (text.empty() ? "" : "; ") + curve + ": one wall thickness, " + plain_number(pts[0][0]) + " mm, " + what +
+              " " + with_uncertainty(pts[0][1], pts[0][2], unit);
+    skipped.push_back({c.name, text});
+  };
+  by_wall(fig7, {"emax_b_vs_wall", "Ê_{max,b} against wall thickness", "Ê_max,b against wall thickness for each wall."},
+          "Ê_{max,b} (MJ/m^2)", "Ê_max,b", "MJ/m²");
+  by_wall(vlim,
+          {"threshold_velocity_vs_wall", "Threshold velocity against wall thickness",
+           "Threshold (ballistic-limit) velocity against wall thickness for each wall."},
+          "threshold velocity (km/s)", "threshold velocity", "km/s");
+  std::string why;
+  if (auto c = chart_ballistic_limit(tmp, ss, why)) charts.push_back(*c);
+  else if (!why.empty()) skipped.push_back({"threshold_mass_vs_velocity", why});
+  for (const auto& s : ss)
+    if (auto c = chart_profile(tmp, s)) charts.push_back(*c);
+  // Debris-cloud pictures of the runs that bracket each series' limit.
+  std::set<std::int64_t> drawn;
+  for (const auto& s : ss)
+    for (auto [r, what] : {std::pair{&s.min_fail_run, "perforated"}, std::pair{&s.max_safe_run, "not perforated"}})
+      if (*r && drawn.insert((*r)->id).second)
+        if (auto c = chart_cloud(tmp, **r, what, axis_of(s.rec))) charts.push_back(*c);
+  return charts;
+}
+
+// The report as sections of paragraphs and tables, rendered to Markdown and
+// to HTML by the same order: the design answer first, then the series, the
+// resolution checks, the charts (and those not drawn) and the provenance.
+struct Section {
+  std::string title;
+  std::vector<std::string> paragraphs;
+  std::vector<TextTable> tables;
+  std::vector<std::string> after;  // paragraphs below the tables
+};
+struct Page {
+  std::string title;
+  std::vector<Section> sections;
+  std::vector<Chart> charts;
+  std::vector<std::pair<std::string, std::string>> provenance;
+};
+
+// The areal mass of an answer's wall: "4.9 ± 0.3 kg/m²", or "—" where unknown.
+std::string areal_mass_text(const DesignAnswer& a) {
+  if (!a.covered || !a.density_kg_per_m3) return "—";
+  const double m = *a.density_kg_per_m3 * a.thickness_m, u = *a.density_kg_per_m3 * a.uncertainty_m;
+  return (a.upper_bound ? "≤ " + plain_number(m) + " kg/m²" : with_uncertainty(m, u, "kg/m²"));
+}
+
+Section design_section(const std::vector<DesignAnswer>& answers, const std::optional<Threat>& threat, bool from_study) {
+  Section s{"Design answer", {}, {}, {}};
+  if (!threat) {
+    s.paragraphs.push_back("No threat given: add `threat:` to the study file or pass `--threat velocity=...,mass=...,shield=...`.");
+    return s;
+  }
+  const Threat& t = *threat;
+  std::string words;
+  if (t.velocity_m_per_s) words += "V = " + plain_number(*t.velocity_m_per_s * 1e-3) + " km/s";
+  if (t.projectile_mass_kg_per_m) words += (words.empty() ? "" : ", ") + std::string("m′ = ") + plain_number(*t.projectile_mass_kg_per_m * 10.0) + " g/cm";
+  if (t.shield_thickness_m) words += (words.empty() ? "" : ", ") + std::string("H_d = ") + plain_number(*t.shield_thickness_m * 1e3) + " mm";
+  s.paragraphs.push_back("Threat" + std::string(from_study ? " (the study's)" : "") + ": " + words +
+                         ". Per wall type, the thinnest rear wall the threat does not perforate:");
+  TextTable a{{"wall type", "smallest wall thickness not perforated", "areal mass", "from"}, {}};
+  const DesignAnswer* lightest = nullptr;
+  for (const auto& x : answers) {
+    a.rows.push_back({x.wall_type, answer_text(x), areal_mass_text(x), x.how});
+    if (x.covered && x.density_kg_per_m3 &&
+        (!lightest || *x.density_kg_per_m3 * x.thickness_m < *lightest->density_kg_per_m3 * lightest->thickness_m))
+      lightest = &x;
+  }
+  if (answers.empty()) a.rows.push_back({"—", "not covered by the study (no series with a rear wall)", "—", ""});
+  s.tables.push_back(a);
+  if (lightest)
+    s.after.push_back("Lightest wall that holds: type " + lightest->wall_type + ", " + answer_text(*lightest) + ", " +
+                      areal_mass_text(*lightest) + ".");
+  return s;
+}
+
+Page make_page(const db::StudyRecord& study, const std::vector<SeriesSummary>& ss, const std::vector<Chart>& charts,
+               const std::vector<Skipped>& skipped, const std::vector<DesignAnswer>& answers,
+               const std::optional<Threat>& threat, bool from_study,
+               const std::vector<std::pair<std::string, std::string>>& prov) {
+  Page p;
+  p.title = "Ballistic-limit report: " + study.name;
+  p.sections.push_back(design_section(answers, threat, from_study));
+  p.sections.push_back({"Series", {}, {series_table(ss)}, {"Tables: [series.csv](series.csv), [runs.csv](runs.csv)"}});
+  Section checks{"Resolution checks", {kChecksIntro}, {}, {}};
+  const TextTable ct = checks_table(ss);
+  if (!ct.rows.empty()) checks.tables.push_back(ct);
+  if (const std::string u = unchecked_text(ss); !u.empty()) checks.after.push_back(u);
+  p.sections.push_back(checks);
+  Section notes{"Charts not drawn", {}, {}, {}};
+  if (!skipped.empty()) {
+    notes.paragraphs.push_back("A chart whose x axis would hold fewer than two values is given as a row here instead.");
+    TextTable t{{"chart", "what the study has"}, {}};
+    for (const auto& k : skipped) t.rows.push_back({k.chart, k.what});
+    notes.tables.push_back(t);
+    p.sections.push_back(notes);
+  }
+  p.charts = charts;
+  p.provenance = prov;
+  return p;
+}
+
+// [text](target) links of a paragraph as HTML, the rest escaped; `code` as <code>.
+std::string html_paragraph(const std::string& md) {
+  static const std::regex link(R"(\[([^\]]*)\]\(([^)]*)\)|`([^`]*)`)");
+  std::string out;
+  auto at = md.cbegin();
+  for (std::sregex_iterator it(md.begin(), md.end(), link), end; it != end; ++it) {
+    out += html_escape(std::string(at, md.cbegin() + it->position()));
+    const auto& m = *it;
+    if (m[1].matched) out += "<a href=\"" + html_escape(m[2].str()) + "\">" + html_escape(m[1].str()) + "</a>";
+    else out += "<code>" + html_escape(m[3].str()) + "</code>";
+    at = md.cbegin() + it->position() + it->length();
+  }
+  return out + html_escape(std::string(at, md.cend()));
+}
+
+std::string markdown_of(const Page& p) {
+  std::ostringstream md;
+  md << "# " << p.title << "\n\n";
+  for (const auto& s : p.sections) {
+    md << "## " << s.title << "\n\n";
+    for (const auto& x : s.paragraphs) md << x << "\n\n";
+    for (const auto& t : s.tables) md << md_table(t) << "\n";
+    for (const auto& x : s.after) md << x << "\n\n";
+  }
+  md << "## Charts\n\n";
+  for (const auto& c : p.charts)
+    md << "### " << c.name << "\n\n![" << c.name << "](" << c.name << ".png)\n\n" << c.caption << " Files: ["
+       << c.name << ".svg](" << c.name << ".svg), [" << c.name << ".gp](" << c.name << ".gp), [" << c.name
+       << ".dat](" << c.name << ".dat)\n\n";
+  md << "## Provenance\n\n| | |\n|---|---|\n";
+  for (const auto& [k, v] : p.provenance) md << "| " << k << " | " << md_escape(v) << " |\n";
+  return md.str();
+}
+
+std::string html_of(const Page& p) {
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>" << html_escape(p.title)
+    << "</title>\n<style>body{font-family:sans-serif;max-width:1000px;margin:auto;"
+    << "padding:1em}table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:3px 8px;text-align:left}"
+    << "img{max-width:100%}pre{white-space:pre-wrap}</style></head><body>\n<h1>" << html_escape(p.title)
+    << "</h1>\n<p><a href=\"report.md\">report.md</a> · <a href=\"series.csv\">series.csv</a> · <a "
+    << "href=\"runs.csv\">runs.csv</a></p>\n";
+  for (const auto& s : p.sections) {
+    h << "<h2>" << html_escape(s.title) << "</h2>\n";
+    for (const auto& x : s.paragraphs) h << "<p>" << html_paragraph(x) << "</p>\n";
+    for (const auto& t : s.tables) h << html_table(t);
+    for (const auto& x : s.after) h << "<p>" << html_paragraph(x) << "</p>\n";
+  }
+  h << "<h2>Charts</h2>\n";
+  for (const auto& c : p.charts)
+    h << "<figure><img src=\"" << c.name << ".png\" alt=\"" << html_escape(c.name) << "\"><figcaption>"
+      << html_escape(c.caption) << " <a href=\"" << c.name << ".svg\">SVG</a> · <a href=\"" << c.name
+      << ".gp\">gnuplot script</a> · <a href=\"" << c.name << ".dat\">data</a></figcaption></figure>\n";
+  h << "<h2>Provenance</h2>\n<table>\n";
+  for (const auto& [k, v] : p.provenance)
+    h << "<tr><th>" << html_escape(k) << "</th><td><pre>" << html_escape(v) << "</pre></td></tr>\n";
+  h << "</table>\n</body></html>\n";
+  return h.str();
 }
 
 }  // namespace
@@ -887,108 +1212,25 @@ void write_report(const ReportOptions& opt) {
   fs::remove_all(tmp);
   fs::create_directories(tmp);
   try {
-    std::vector<Chart> charts;
-    for (const auto& s : ss)
-      if (std::any_of(s.runs.begin(), s.runs.end(), [](const auto& r) { return r.e_max.has_value(); }))
-        charts.push_back(chart_emax(tmp, s));
-    for (const MetricInfo* m : {&kEMaxB, &kIMaxB})
-      if (auto c = chart_metric_b(tmp, ss, *m)) charts.push_back(*c);
-    std::map<std::string, std::vector<std::array<double, 3>>> fig7, vlim;
-    for (const auto& s : ss)
-      if (s.e_max_b.value && s.rec.wall_type != "none" && s.rec.wall_thickness_m)
-        fig7[s.rec.wall_type].push_back(
-            {*s.rec.wall_thickness_m * 1e3, *s.e_max_b.value * kE, *s.e_max_b.half_gap * kE});
-    for (const auto& s : ss)
-      if (s.rec.variable == "velocity" && s.rec.threshold && s.rec.wall_thickness_m && s.rec.wall_type != "none")
-        vlim[s.rec.wall_type].push_back(
-            {*s.rec.wall_thickness_m * 1e3, *s.rec.threshold * 1e-3, s.rec.threshold_uncertainty.value_or(0) * 1e-3});
-    if (!fig7.empty())
-      charts.push_back(chart_by_wall(tmp, {"emax_b_vs_wall", "Ê_{max,b} against wall thickness",
-                                           "Ê_max,b against wall thickness for each wall type."},
-                                     "Ê_{max,b} (MJ/m^2)", fig7));
-    if (!vlim.empty())
-      charts.push_back(chart_by_wall(tmp, {"threshold_velocity_vs_wall", "Threshold velocity against wall thickness",
-                                           "Threshold (ballistic-limit) velocity against wall thickness per wall type."},
-                                     "threshold velocity (km/s)", vlim));
-    if (auto c = chart_mass_limit(tmp, ss)) charts.push_back(*c);
-    for (const auto& s : ss)
-      if (auto c = chart_profile(tmp, s)) charts.push_back(*c);
-    // Debris-cloud pictures of the runs that bracket each series' limit.
-    std::set<std::int64_t> drawn;
-    for (const auto& s : ss)
-      for (auto [r, what] : {std::pair{&s.min_fail_run, "perforated"}, std::pair{&s.max_safe_run, "not perforated"}})
-        if (*r && drawn.insert((*r)->id).second)
-          if (auto c = chart_cloud(tmp, **r, what, axis_of(s.rec))) charts.push_back(*c);
+    std::vector<Skipped> skipped;
+    const std::vector<Chart> charts = draw_charts(tmp, ss, skipped);
 
     write_file(tmp / "series.csv", series_csv(ss));
     write_file(tmp / "runs.csv", runs_csv(ss, all));
     const auto prov = provenance(*study, ss, all, opt);
     std::vector<DesignAnswer> answers;
-    if (opt.threat) answers = design_answers(ss, *opt.threat);
+    std::optional<Threat> threat = opt.threat;
+    bool from_study = false;
+    if (!threat && opt.study_threat) threat = opt.study_threat(*study), from_study = threat.has_value();
+    if (threat) answers = design_answers(ss, *threat);
+    for (auto& a : answers)
+      for (const auto& s : ss)
+        if (opt.wall_density && s.rec.wall_type == a.wall_type && !a.density_kg_per_m3)
+          a.density_kg_per_m3 = opt.wall_density(s.rec);
 
-    // --- Markdown ---
-    std::ostringstream md;
-    md << "# Ballistic-limit report: " << study->name << "\n\n";
-    const TextTable series = series_table(ss), checks = checks_table(ss);
-    const std::string unchecked = unchecked_text(ss);
-    md << "## Series\n\n" << md_table(series);
-    md << "\nTables: [series.csv](series.csv), [runs.csv](runs.csv)\n\n## Resolution checks\n\n"
-       << kChecksIntro << "\n\n";
-    if (!checks.rows.empty()) md << md_table(checks) << "\n";
-    if (!unchecked.empty()) md << unchecked << "\n";
-    md << "\n## Design answer\n\n";
-    if (!opt.threat) {
-      md << "No threat given (`--threat velocity=...,mass=...,shield=...`).\n";
-    } else {
-      md << "| wall type | smallest wall thickness not perforated | from |\n|---|---|---|\n";
-      for (const auto& a : answers)
-        md << "| " << a.wall_type << " | "
-           << answer_text(a) << " | "
-           << md_escape(a.how) << " |\n";
-      if (answers.empty()) md << "| — | not covered by the study (no series with a rear wall) | |\n";
-    }
-    md << "\n## Charts\n\n";
-    for (const auto& c : charts)
-      md << "### " << c.name << "\n\n![" << c.name << "](" << c.name << ".png)\n\n" << c.caption << " Files: ["
-         << c.name << ".svg](" << c.name << ".svg), [" << c.name << ".gp](" << c.name << ".gp), [" << c.name
-         << ".dat](" << c.name << ".dat)\n\n";
-    md << "## Provenance\n\n| | |\n|---|---|\n";
-    for (const auto& [k, v] : prov) md << "| " << k << " | " << md_escape(v) << " |\n";
-    write_file(tmp / "report.md", md.str());
-
-    // --- HTML ---
-    std::ostringstream h;
-    h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>whipple report: "
-      << html_escape(study->name) << "</title>\n<style>body{font-family:sans-serif;max-width:1000px;margin:auto;"
-      << "padding:1em}table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:3px 8px;text-align:left}"
-      << "img{max-width:100%}pre{white-space:pre-wrap}</style></head><body>\n<h1>Ballistic-limit report: "
-      << html_escape(study->name) << "</h1>\n<p><a href=\"report.md\">report.md</a> · <a href=\"series.csv\">"
-      << "series.csv</a> · <a href=\"runs.csv\">runs.csv</a></p>\n<h2>Series</h2>\n" << html_table(series)
-      << "<h2>Resolution checks</h2>\n<p>" << html_escape(kChecksIntro) << "</p>\n";
-    if (!checks.rows.empty()) h << html_table(checks);
-    if (!unchecked.empty()) h << "<p>" << html_escape(unchecked) << "</p>\n";
-    h << "<h2>Design answer</h2>\n";
-    if (!opt.threat) {
-      h << "<p>No threat given (<code>--threat velocity=...,mass=...,shield=...</code>).</p>\n";
-    } else {
-      h << "<table><tr><th>wall type</th><th>smallest wall thickness not perforated</th><th>from</th></tr>\n";
-      for (const auto& a : answers)
-        h << "<tr><td>" << html_escape(a.wall_type) << "</td><td>"
-          << answer_text(a) << "</td><td>"
-          << html_escape(a.how) << "</td></tr>\n";
-      if (answers.empty()) h << "<tr><td>—</td><td>not covered by the study</td><td></td></tr>\n";
-      h << "</table>\n";
-    }
-    h << "<h2>Charts</h2>\n";
-    for (const auto& c : charts)
-      h << "<figure><img src=\"" << c.name << ".png\" alt=\"" << html_escape(c.name) << "\"><figcaption>"
-        << html_escape(c.caption) << " <a href=\"" << c.name << ".svg\">SVG</a> · <a href=\"" << c.name
-        << ".gp\">gnuplot script</a> · <a href=\"" << c.name << ".dat\">data</a></figcaption></figure>\n";
-    h << "<h2>Provenance</h2>\n<table>\n";
-    for (const auto& [k, v] : prov)
-      h << "<tr><th>" << html_escape(k) << "</th><td><pre>" << html_escape(v) << "</pre></td></tr>\n";
-    h << "</table>\n</body></html>\n";
-    write_file(tmp / "index.html", h.str());
+    const Page page = make_page(*study, ss, charts, skipped, answers, threat, from_study, prov);
+    write_file(tmp / "report.md", markdown_of(page));
+    write_file(tmp / "index.html", html_of(page));
 
     // Into place: an existing DIR is moved aside first and removed after.
     if (fs::exists(out)) {

@@ -3,6 +3,7 @@
 // the paper's Figures 5-7, threshold curves, fluence profiles and a design
 // answer, written as gnuplot scripts + data, PNG + SVG, CSV tables, an HTML
 // page and a Markdown report. Reads the store only through db/.
+#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -32,8 +33,13 @@ struct ReportOptions {
   std::string db_path;
   std::string study;            // empty: the only current study
   std::string out_dir;
-  std::optional<Threat> threat;
+  std::optional<Threat> threat;  // given: this; else the study's own (study_threat)
   std::string generator_version;  // the whipple that writes the report
+  // The threat a study file names (`threat:`), from its stored record.
+  std::function<std::optional<Threat>(const db::StudyRecord&)> study_threat;
+  // The mean density of a series' rear wall (kg/m³, its layers by thickness),
+  // for the areal mass of the design answer; nullopt where unknown.
+  std::function<std::optional<double>(const db::SeriesRecord&)> wall_density;
 };
 
 // --- the numbers of a series, derived from its runs -------------------------
@@ -58,6 +64,7 @@ struct DesignAnswer {
   std::string wall_type;
   bool covered = false;
   double thickness_m = 0, uncertainty_m = 0;
+  std::optional<double> density_kg_per_m3;  // the wall's mean density: areal mass = density × thickness
   bool upper_bound = false;  // the thinnest wall studied already holds: at most thickness_m
   std::string how;   // which series it came from, or why it is not covered
 };

@@ -2,11 +2,21 @@
 
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
+
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <memory>
 #include <stdexcept>
 
+#include <cmath>
+
 #include "solver/output/run_summary.h"
+#include "study/paper_io.h"
+#include "study/planner.h"
+#include "study/scenario_io.h"
+#include "study/study_spec.h"
 #include "study/units.h"
 
 namespace whipple::study {
@@ -34,9 +44,58 @@ reports::Threat parse_threat(const std::string& text) {
   return t;
 }
 
+// The mean density of a series' rear wall, its layers weighted by thickness,
+// read from the series' own scenario and options (nullopt where the scenario
+// cannot be read again or has no layered wall).
+std::optional<double> wall_density(const db::SeriesRecord& rec) {
+  const StoredInputs in = stored_inputs(rec);
+  if (in.scenario.empty() || rec.wall_type == kNoWall) return std::nullopt;
+  try {
+    register_paper_kind();
+    std::vector<std::string> ov = run_overrides(in.spec, NAN);
+    const LoadedScenario s = load_scenario(in.scenario, ov);
+    for (const auto& b : s.spec.bodies) {
+      if (b.role != solver::BodyRole::Wall || b.layers.empty()) continue;
+      double mass = 0, thickness = 0;
+      for (const auto& l : b.layers) {
+        mass += s.spec.materials.at(l.material).eos.rho0 * l.thickness;
+        thickness += l.thickness;
+      }
+      if (thickness > 0) return mass / thickness;
+    }
+  } catch (const std::exception&) {
+  }
+  return std::nullopt;
+}
+
+// The headless Chromium that prints the PDF, or "" (Debian's `chromium`).
+std::string find_chromium() {
+  for (const char* b : {"chromium", "chromium-browser", "google-chrome"})
+    if (std::system((std::string("command -v ") + b + " >/dev/null 2>&1").c_str()) == 0) return b;
+  return "";
+}
+
+// index.html printed by headless Chromium into report.pdf beside it.
+void print_pdf(const std::string& browser, const std::string& dir) {
+  namespace fs = std::filesystem;
+  const fs::path d = fs::absolute(dir);
+  const fs::path profile = fs::temp_directory_path() / ("whipple-pdf-" + std::to_string(::getpid()));
+  const std::string cmd = "timeout 300 " + browser +
+                          " --headless --no-sandbox --disable-gpu --disable-dev-shm-usage --no-first-run"
+                          " --user-data-dir='" + profile.string() + "' --virtual-time-budget=5000 --no-pdf-header-footer"
+                          " --print-to-pdf='" + (d / "report.pdf").string() + "' 'file://" +
+                          (d / "index.html").string() + "' >/dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  std::error_code ec;
+  fs::remove_all(profile, ec);
+  if (rc != 0 || !fs::exists(d / "report.pdf"))
+    throw std::runtime_error("headless Chromium could not print " + (d / "index.html").string() + " to PDF");
+}
+
 void register_report(CLI::App& app) {
   struct O {
     std::string db = "whipple.db", study, out, threat;
+    bool pdf = false;
   };
   auto o = std::make_shared<O>();
   CLI::App* cmd = app.add_subcommand(
@@ -46,21 +105,36 @@ void register_report(CLI::App& app) {
   cmd->add_option("--study", o->study, "The study (default: the only current one)");
   cmd->add_option("--out", o->out, "Directory to write (replaced as a whole when complete)")->required();
   cmd->add_option("--threat", o->threat,
-                  "Design answer for this impact: velocity=7km/s,mass=0.11g/cm,shield=1.4mm (any subset)");
+                  "Design answer for this impact: velocity=7km/s,mass=0.11g/cm,shield=1.4mm (any subset); "
+                  "default: the study file's `threat:`");
+  cmd->add_flag("--pdf", o->pdf, "Also print the page to DIR/report.pdf with headless Chromium (Debian package chromium)");
   cmd->callback([o]() {
     reports::ReportOptions opt;
     opt.db_path = o->db;
     opt.study = o->study;
     opt.out_dir = o->out;
     opt.generator_version = solver::output::version_string();
+    opt.study_threat = [](const db::StudyRecord& st) -> std::optional<reports::Threat> {
+      const auto t = stored_threat(st.spec_text, st.spec_path);
+      if (!t) return std::nullopt;
+      return reports::Threat{t->velocity, t->projectile_mass, t->shield_thickness};
+    };
+    opt.wall_density = wall_density;
     try {
       if (!o->threat.empty()) opt.threat = parse_threat(o->threat);
     } catch (const std::invalid_argument& e) {
       std::fprintf(stderr, "whipple: error: --threat: %s\n", e.what());
       throw CLI::RuntimeError(2);
     }
+    std::string browser;
+    if (o->pdf && (browser = find_chromium()).empty()) {
+      std::fprintf(stderr, "whipple: error: --pdf prints the report with headless Chromium, which is not installed "
+                           "(Debian: apt-get install chromium); nothing was written\n");
+      throw CLI::RuntimeError(2);
+    }
     try {
       reports::write_report(opt);
+      if (o->pdf) print_pdf(browser, o->out);
     } catch (const reports::ReportError& e) {
       std::fprintf(stderr, "whipple: error: %s\n", e.what());
       throw CLI::RuntimeError(2);
@@ -68,7 +142,7 @@ void register_report(CLI::App& app) {
       std::fprintf(stderr, "whipple: error: report: %s\n", e.what());
       throw CLI::RuntimeError(1);
     }
-    std::printf("report written to %s\n", o->out.c_str());
+    std::printf("report written to %s%s\n", o->out.c_str(), o->pdf ? " (and report.pdf)" : "");
   });
 }
 

@@ -697,6 +697,37 @@ RunLimits read_run_limits(const Ctx& c, const YAML::Node& st) {
 }
 }  // namespace
 
+namespace {
+// `threat: {velocity: 7 km/s, projectile_mass: 0.11 g/cm, shield_thickness: 1.4 mm}` (any subset).
+std::optional<StudyThreat> read_threat(const Ctx& c, const YAML::Node& st) {
+  if (!st["threat"]) return std::nullopt;
+  const YAML::Node t = require_map(c, st["threat"], "`threat`: the impact the report answers for");
+  check_keys(c, t, "`threat`", {"velocity", "projectile_mass", "shield_thickness"});
+  StudyThreat out;
+  if (t["velocity"]) out.velocity = positive_quantity(c, t["velocity"], units::kinds::speed, "the threat's velocity");
+  if (t["projectile_mass"])
+    out.projectile_mass = positive_quantity(c, t["projectile_mass"], units::kinds::mass_per_length, "the threat's mass");
+  if (t["shield_thickness"])
+    out.shield_thickness = positive_quantity(c, t["shield_thickness"], units::kinds::length, "the threat's shield");
+  if (!out.velocity && !out.projectile_mass && !out.shield_thickness)
+    c.fail(t, "expected at least one of velocity, projectile_mass, shield_thickness in `threat`");
+  return out;
+}
+}  // namespace
+
+std::optional<StudyThreat> stored_threat(const std::string& text, const std::string& file) {
+  Ctx c{file, "."};
+  try {
+    const YAML::Node root = YAML::Load(text);
+    if (!root.IsMap() || !root["study"] || !root["study"].IsMap()) return std::nullopt;
+    return read_threat(c, root["study"]);
+  } catch (const YAML::Exception&) {
+    return std::nullopt;
+  } catch (const InputError&) {
+    return std::nullopt;
+  }
+}
+
 RunLimits stored_run_limits(const std::string& text, const std::string& file) {
   Ctx c{file, "."};
   try {
@@ -723,7 +754,7 @@ StudySpec parse_study(const std::string& text, const std::string& file, const st
   const YAML::Node st = require_map(c, root["study"], "the study");
   check_keys(c, st, "`study`",
              {"name", "description", "scenario", "resolution", "sp_counts_as_failure", "search_method",
-              "max_attempts", "run_time_limit", "run_checkpoint_every", "set", "series"});
+              "max_attempts", "run_time_limit", "run_checkpoint_every", "set", "threat", "series"});
 
   StudySpec spec;
   spec.file = file;
@@ -738,6 +769,7 @@ StudySpec parse_study(const std::string& text, const std::string& file, const st
     if (spec.search_method != "guided" && spec.search_method != "bisection")
       c.fail(st["search_method"], "expected a search method (guided or bisection), got `" + spec.search_method + "`");
   }
+  spec.threat = read_threat(c, st);
   const RunLimits limits = read_run_limits(c, st);
   spec.max_attempts = limits.max_attempts;
   spec.run_time_limit_s = limits.run_time_limit_s;

@@ -106,6 +106,11 @@ struct SeriesSpec {
 // `run_checkpoint_every` says otherwise (docs/checkpoints.md).
 inline constexpr double kDefaultCheckpointEvery = 600.0;
 
+// The impact a study's report answers for (`threat:`): any of the three, SI.
+struct StudyThreat {
+  std::optional<double> velocity, projectile_mass, shield_thickness;
+};
+
 struct StudySpec {
   std::string name;
   std::string description;
@@ -122,6 +127,8 @@ struct StudySpec {
   // Wall clock between a run's checkpoints (not in the hash: it changes no result).
   double checkpoint_every_s = kDefaultCheckpointEvery;
   std::vector<SeriesSpec> series;
+  // The threat the report's design answer is for (not in the hash: it changes no run).
+  std::optional<StudyThreat> threat;
   std::string hash;          // SHA-256 of the canonical study and the scenario file
 };
 
@@ -136,6 +143,8 @@ struct RunLimits {
   double checkpoint_every_s = kDefaultCheckpointEvery;
 };
 RunLimits stored_run_limits(const std::string& text, const std::string& file);
+// The `threat:` of a stored study text, if it has one.
+std::optional<StudyThreat> stored_threat(const std::string& text, const std::string& file);
 // The same from text already read (tests); base_dir resolves `scenario`.
 StudySpec parse_study(const std::string& text, const std::string& file, const std::string& base_dir);
 

@@ -12,6 +12,8 @@ study:
   resolution: coarse
   sp_counts_as_failure: false
   max_attempts: 2
+  # The impact the report's design answer is for (docs/reports.md "Design answer").
+  threat: {velocity: 3 km/s, projectile_mass: 0.11 g/cm, shield_thickness: 1.4 mm}
   series:
     - name: type1-2mm-velocity
       wall_type: 1

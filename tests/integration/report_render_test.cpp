@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <set>
 #include <sstream>
 
 #include "db/store.h"
@@ -116,7 +117,10 @@ struct Fixture {
       r.bracket_hi = r.bound_hi = row.runs.back().first;
       r.tolerance = 1;
       r.resolution = "coarse";
-      r.inputs_json = "{}";
+      // The paper's scenario: the design answer reads the wall's density from it.
+      r.inputs_json = std::string("{\"scenario\": \"") + WHIPPLE_TEST_SOURCE_DIR +
+                      "/templates/paper/wall.yaml\", \"set\": [\"wall.type=1\", \"wall.thickness=0.016m\", "
+                      "\"resolution=coarse\"]}";
       const std::int64_t id = s.ensure_series(r);
       double e = 0.6e6;
       for (const auto& [value, outcome] : row.runs) {
@@ -150,7 +154,8 @@ struct Fixture {
 
   fs::path report() {
     const fs::path out = dir / "rep";
-    EXPECT_EQ(sh(kBin + " report --db " + db + " --out " + out.string() + " >/dev/null 2>" +
+    EXPECT_EQ(sh(kBin + " report --db " + db + " --out " + out.string() +
+                 " --threat velocity=3km/s,mass=0.11g/cm,shield=1.4mm >/dev/null 2>" +
                  (dir / "rep.err").string()),
               0)
         << slurp(dir / "rep.err");
@@ -210,10 +215,12 @@ TEST(ReportRender, ThresholdMassAgainstVelocity) {
   Fixture f;
   const fs::path out = f.report();
   const std::vector<int> rows = block_rows(out / "threshold_mass_vs_velocity.dat");
-  EXPECT_EQ(rows, std::vector<int>{2});  // one wall (Type 1, 16 mm), two mass series
+  // One wall (Type 1, 16 mm): the two mass series and the velocity series.
+  EXPECT_EQ(rows, std::vector<int>{3});
   const std::string dat = slurp(out / "threshold_mass_vs_velocity.dat");
-  // 0.008 kg/m = 0.08 g/cm at 3 km/s, 0.004 kg/m = 0.04 g/cm at 5 km/s, in velocity order.
-  EXPECT_NE(dat.find("3 0.08 0.01\n5 0.04 0.005\n"), std::string::npos) << dat;
+  // In velocity order: 0.008 kg/m = 0.08 g/cm ± 0.01 at 3 km/s; the velocity
+  // series' 3.625 ± 0.125 km/s at 0.011 kg/m = 0.11 g/cm; 0.04 ± 0.005 g/cm at 5 km/s.
+  EXPECT_NE(dat.find("3 0.08 0 0.01\n3.625 0.11 0.125 0\n5 0.04 0 0.005\n"), std::string::npos) << dat;
   EXPECT_TRUE(fs::exists(out / "threshold_mass_vs_velocity.png"));
 }
 
@@ -255,6 +262,45 @@ TEST(ReportRender, TheReportRendersInHeadlessChromium) {
   EXPECT_NE(dumped.find(expect), std::string::npos) << "expected " << expect << " in the rendered DOM";
   EXPECT_NE(dumped.find("Ballistic-limit report: render"), std::string::npos);
 
+  // The design answer comes first and answers: the velocity limit at 16 mm
+  // (3.625 km/s) is above the threat's 3 km/s, so at most 16 mm, 25.6 kg/m²
+  // (Gr/Ep, 1600 kg/m³).
+  const std::size_t answer = dumped.find("<h2>Design answer</h2>"), series = dumped.find("<h2>Series</h2>");
+  ASSERT_NE(answer, std::string::npos);
+  EXPECT_LT(answer, series);
+  EXPECT_NE(dumped.find("≤ 16 mm", answer), std::string::npos);
+  EXPECT_LT(dumped.find("≤ 16 mm", answer), series);
+  EXPECT_NE(dumped.find("≤ 25.6 kg/m²", answer), std::string::npos);
+  // No chart without information: every chart on the page has at least two x values.
+  const std::regex src("<img src=\"([^\"]+)\\.png\"");
+  for (auto it = std::sregex_iterator(dumped.begin(), dumped.end(), src); it != std::sregex_iterator(); ++it) {
+    std::ifstream dat(out / ((*it)[1].str() + ".dat"));
+    std::set<std::string> xs;
+    for (std::string line; std::getline(dat, line);)
+      if (!line.empty() && line[0] != '#') xs.insert(line.substr(0, line.find(' ')));
+    EXPECT_GE(xs.size(), 2u) << (*it)[1].str() << " is drawn with one x value";
+  }
+  // Every "value ± uncertainty" of the page follows the rounding rule: the
+  // uncertainty has one significant digit, or two with a leading 1, and the
+  // value stops at the same decimal place.
+  const std::regex pm(R"(([-0-9.]+) ± ([0-9.]+))");
+  int checked = 0;
+  for (auto it = std::sregex_iterator(dumped.begin(), dumped.end(), pm); it != std::sregex_iterator(); ++it) {
+    const std::string v = (*it)[1], u = (*it)[2];
+    auto decimals = [](const std::string& x) {
+      const auto dot = x.find('.');
+      return dot == std::string::npos ? 0 : static_cast<int>(x.size() - dot - 1);
+    };
+    std::string digits;
+    for (char c : u)
+      if (c != '.' && !(digits.empty() && c == '0')) digits += c;
+    EXPECT_EQ(decimals(v), decimals(u)) << v << " ± " << u;
+    EXPECT_TRUE(digits.size() == 1 || (digits.size() == 2 && (digits[0] == '1' || digits == "10")))
+        << v << " ± " << u;
+    ++checked;
+  }
+  EXPECT_GE(checked, 3);  // the three thresholds at least
+
   ASSERT_EQ(sh("timeout 120 " + browser + flags + "--window-size=1200,2400 --screenshot=" + shot.string() +
                " file://" + (out / "index.html").string() + " >/dev/null 2>&1"),
             0);
@@ -271,4 +317,28 @@ TEST(ReportRender, TheReportRendersInHeadlessChromium) {
   // 1200 × 2400 PNG is a few kB).
   EXPECT_GT(png.size(), 100000u);
   if (const char* keep = std::getenv("WHIPPLE_KEEP_SCREENSHOT")) fs::copy_file(shot, keep, fs::copy_options::overwrite_existing);
+
+  // One folder, anywhere: copied elsewhere, the page and its PDF are whole.
+  const fs::path moved = f.dir / "elsewhere" / "rep";
+  fs::create_directories(moved.parent_path());
+  fs::copy(out, moved, fs::copy_options::recursive);
+  fs::remove_all(out);
+  const fs::path pdf_out = f.dir / "with-pdf";
+  ASSERT_EQ(sh(kBin + " report --db " + f.db + " --out " + pdf_out.string() + " --pdf >/dev/null 2>&1"), 0);
+  const std::string pdf = slurp(pdf_out / "report.pdf");
+  ASSERT_GE(pdf.size(), 1000u);
+  EXPECT_EQ(pdf.substr(0, 5), "%PDF-");
+  const std::string moved_html = slurp(moved / "index.html");
+  const std::regex link(R"re((?:href|src)="([^"]*)")re");
+  int links = 0;
+  for (auto it = std::sregex_iterator(moved_html.begin(), moved_html.end(), link); it != std::sregex_iterator(); ++it, ++links)
+    EXPECT_TRUE(fs::exists(moved / (*it)[1].str())) << "broken after the move: " << (*it)[1].str();
+  EXPECT_GE(links, images);
+  // Without Chromium, --pdf says so, exits 2 and writes nothing.
+  const fs::path none = f.dir / "no-browser";
+  EXPECT_EQ(sh("env PATH=/nonexistent " + kBin + " report --db " + f.db + " --out " + none.string() + " --pdf 2>" +
+               (f.dir / "pdf.err").string()),
+            2);
+  EXPECT_NE(slurp(f.dir / "pdf.err").find("headless Chromium, which is not installed"), std::string::npos);
+  EXPECT_FALSE(fs::exists(none));
 }

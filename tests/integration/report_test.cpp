@@ -203,7 +203,9 @@ TEST_F(Report, WritesEveryChartWithValidImagesDataRowsAndLinks) {
     EXPECT_TRUE(fs::exists(out / target)) << "broken link " << target;
     ++links;
   }
-  EXPECT_GE(links, 3 + 8 * 4);  // md + 2 CSV, and png/svg/gp/dat per chart (imax_b among them)
+  // md + 2 CSV (and the CSVs again under the series table), and png/svg/gp/dat
+  // per chart: seven charts; imax_b has one series, so it is a table row.
+  EXPECT_GE(links, 3 + 7 * 4);
 
   // Ê_max,b is the midpoint of the bracketing Ê_max values, half the gap its uncertainty.
   const std::string md = slurp(out / "report.md");
@@ -218,7 +220,10 @@ TEST_F(Report, WritesEveryChartWithValidImagesDataRowsAndLinks) {
   EXPECT_NE(md.find("| 0.82 ± 0.02 | — | Ê_max only (no Î_max) |"), std::string::npos) << md;
   // No check runs in the fixture: every series is marked, none is listed as checked.
   EXPECT_NE(md.find("Not checked for resolution: S1, S2, S3."), std::string::npos) << md;
-  EXPECT_EQ(data_rows(out / "imax_b.dat"), 1);  // only S1 has an Î_max,b
+  // Only S1 has an Î_max,b: a chart of one point is not drawn, its value is a row.
+  EXPECT_FALSE(fs::exists(out / "imax_b.png"));
+  EXPECT_NE(md.find("| imax_b | one series has Î_max,b: S1 (wall 1, 2 mm, coarse, Gr/Ep of Table 2), 0.475 ± 0.005"),
+            std::string::npos) << md;
   std::ifstream csv(out / "series.csv");
   std::string line;
   std::getline(csv, line);
@@ -235,14 +240,16 @@ TEST_F(Report, WritesEveryChartWithValidImagesDataRowsAndLinks) {
 
   // Design answer, wall 1 at 4.5 km/s: limits 3625 m/s at 2 mm and 5250 m/s at
   // 4 mm; linear: t = 2 + 2 (4500-3625)/(5250-3625) = 3.077 mm; the limits'
-  // uncertainties through the slope: 2/1625 mm s/m ((1-w) 125 + w 250) m/s.
+  // uncertainties through the slope: 2/1625 mm s/m ((1-w) 125 + w 250) m/s
+  // = 0.237 mm, so 3.077 mm is written to the tenth: 3.1 ± 0.2 mm.
   const double w = 875.0 / 1625.0;
   const double u = 2.0 / 1625.0 * ((1 - w) * 125 + w * 250);
-  char expect[64];
-  std::snprintf(expect, sizeof expect, "| 1 | %.4g mm ± %.2g mm |", 2 + 2 * w, u);
-  EXPECT_NE(md.find(expect), std::string::npos) << expect << "\n" << md;
+  EXPECT_NEAR(2 + 2 * w, 3.077, 1e-3);
+  EXPECT_NEAR(u, 0.237, 1e-3);
+  // The fixture's series name no scenario: the areal mass is unknown ("—").
+  EXPECT_NE(md.find("| 1 | 3.1 ± 0.2 mm | — |"), std::string::npos) << md;
   // Wall 2-A: perforated at its only thickness, 3 mm.
-  EXPECT_NE(md.find("| 2-A | — | not covered by the study"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 2-A | — | — | not covered by the study"), std::string::npos) << md;
 
   // Provenance from the store.
   for (const char* p : {"f00dfeed", "0.1.0 (test)", "coarse", "--set resolution=coarse", "2026-01-01T00:00:00Z",

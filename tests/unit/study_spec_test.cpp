@@ -439,3 +439,28 @@ TEST(StudySpec, CalibrateLaminateTemplate) {
     EXPECT_DOUBLE_EQ(*k.wall_thickness, 16e-3);
   }
 }
+
+// The study's threat, for the report's design answer: read with its units,
+// read back from the stored text, left out of the hash (it changes no run),
+// and a bad one refused at its position.
+TEST(StudySpec, TheThreatOfAStudyIsReadAndStored) {
+  Tree t;
+  const StudySpec q = t.parse_template("quickstart.yaml");
+  ASSERT_TRUE(q.threat.has_value());
+  EXPECT_DOUBLE_EQ(*q.threat->velocity, 3000.0);
+  EXPECT_DOUBLE_EQ(*q.threat->projectile_mass, 0.011);
+  EXPECT_DOUBLE_EQ(*q.threat->shield_thickness, 1.4e-3);
+  const auto back = stored_threat(q.text, q.file);
+  ASSERT_TRUE(back.has_value());
+  EXPECT_DOUBLE_EQ(*back->velocity, 3000.0);
+  const std::string with = edit(3, "  scenario: scen.yaml\n  threat: {velocity: 7 km/s}");
+  EXPECT_EQ(t.parse(with).hash, t.parse(kValid).hash);
+  EXPECT_FALSE(t.parse(kValid).threat.has_value());
+  try {
+    t.parse(edit(3, "  scenario: scen.yaml\n  threat: {speed: 7 km/s}"));
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 4);
+    EXPECT_NE(e.message().find("unknown key `speed`"), std::string::npos) << e.what();
+  }
+}
