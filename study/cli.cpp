@@ -37,6 +37,7 @@ void register_commands(CLI::App& app) {
   register_run(app);
   register_converge(app);
   register_status(app);
+  register_predict(app);
   register_cancel(app);
   register_query(app);
   register_report(app);

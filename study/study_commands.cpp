@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "study/converge.h"
+#include "study/predict.h"
 #include "study/executor.h"
 #include "study/input_error.h"
 #include "study/orchestrator.h"
@@ -463,6 +464,24 @@ void register_status(CLI::App& app) {
       }
       if (!any) exit_with(study->empty() ? 0 : 2,
                           study->empty() ? "" : "no study `" + *study + "` in " + o->db);
+    } catch (const db::Error& e) {
+      exit_with(2, e.what());
+    }
+  });
+}
+
+void register_predict(CLI::App& app) {
+  auto o = std::make_shared<StudyCli>();
+  auto study = std::make_shared<std::string>();
+  CLI::App* cmd = app.add_subcommand(
+      "predict", "Predict threats' verdicts on the study's walls from their debris-only runs (docs/studies.md "
+                 "\"Predicting from debris-only runs\"); scored against full runs where the store has them. Read-only.");
+  cmd->add_option("--db", o->db, "SQLite database (default: whipple.db)");
+  cmd->add_option("--study", *study, "Only this study (default: all current studies)");
+  cmd->callback([o, study]() {
+    try {
+      const int rc = predict_command(o->db, *study, std::cout);
+      if (rc != 0) exit_with(rc, "no study `" + *study + "` in " + o->db);
     } catch (const db::Error& e) {
       exit_with(2, e.what());
     }

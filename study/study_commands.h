@@ -6,6 +6,7 @@
 //               [--max-concurrent N] [--sbatch-arg=OPT]... [--runs-dir DIR]
 //   whipple converge [--db FILE] [--series ID]... [--jobs N] [--threads-per-job M]
 //   whipple status [--db FILE] [--study NAME]
+//   whipple predict [--db FILE] [--study NAME]
 //   whipple cancel [--db FILE] [--study NAME]
 //   whipple query [--db FILE] series|runs|limits|checks [--where COND]... [--format table|csv|json]
 //   whipple query [--db FILE] --sql "SELECT ..."
@@ -25,6 +26,7 @@ void register_converge(CLI::App& app);
 void register_status(CLI::App& app);
 void register_cancel(CLI::App& app);
 void register_query(CLI::App& app);
+void register_predict(CLI::App& app);
 
 enum class TableFormat { Table, Csv, Json };
 void write_table(std::ostream& out, const db::Table& t, TableFormat f);
