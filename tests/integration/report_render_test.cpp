@@ -3,7 +3,8 @@
 //    `whipple simulate` run: an aluminium projectile on a two-ply Gr/Ep plate);
 //  - the threshold-mass-against-velocity ballistic-limit curve;
 //  - index.html opened in headless Chromium: every chart image is decoded and
-//    laid out (skipped, with the reason, where Chromium is not installed).
+//    laid out (skipped, with the reason, where Chromium is not installed;
+//    failed instead where WHIPPLE_REQUIRE_CHROMIUM=1, as in CI).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -236,8 +237,12 @@ TEST(ReportRender, TheReportRendersInHeadlessChromium) {
       browser = b;
       break;
     }
-  if (browser.empty())
+  if (browser.empty()) {
+    // CI requires the browser (WHIPPLE_REQUIRE_CHROMIUM=1, .ci/run): there a missing one fails.
+    const char* req = std::getenv("WHIPPLE_REQUIRE_CHROMIUM");
+    if (req && std::string(req) == "1") FAIL() << "Chromium is not installed and WHIPPLE_REQUIRE_CHROMIUM=1";
     GTEST_SKIP() << "Chromium is not installed (Debian package `chromium`; scripts/test installs it where it can)";
+  }
   Fixture f;
   const fs::path out = f.report();
   std::string html = slurp(out / "index.html");
