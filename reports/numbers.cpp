@@ -16,10 +16,12 @@ int rounding_decimals(double u) {
 
 namespace {
 // `x` rounded to `decimals` places (negative: to tens, hundreds, ...), printed without an exponent.
+// Halves round away from zero (0.25 -> 0.3: an uncertainty is never written smaller than it is).
 std::string fixed(double x, int decimals) {
   char b[64];
   if (decimals >= 0) {
-    std::snprintf(b, sizeof b, "%.*f", decimals, x);
+    const double k = std::pow(10.0, decimals);
+    std::snprintf(b, sizeof b, "%.*f", decimals, std::round(x * k) / k);
   } else {
     const double step = std::pow(10.0, -decimals);
     std::snprintf(b, sizeof b, "%.0f", std::round(x / step) * step);

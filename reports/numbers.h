@@ -4,7 +4,9 @@
 // precision, `4.9 ± 0.5`, not `4.89804 ± 0.531`. The uncertainty keeps one
 // significant digit, two when that digit would be a 1 (0.13, not 0.1: one
 // digit would change it by up to 40 %); the value is rounded to the same
-// decimal place. Values without an uncertainty keep four significant digits.
+// decimal place; halves round away from zero (0.25 → 0.3), so an
+// uncertainty is never written smaller than it is. Values without an
+// uncertainty keep four significant digits.
 // The CSVs of a report keep every digit; only what people read is rounded.
 #include <string>
 

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -935,6 +936,90 @@ std::vector<std::pair<std::string, std::string>> provenance(const db::StudyRecor
           {"report written by", opt.generator_version}};
 }
 
+// --- side by side ------------------------------------------------------------
+
+// A series' key without the values of its `set` axes: the key two series
+// share when they differ only in a set value (a laminate, say).
+std::string pair_key(const std::string& key) {
+  for (const char* word : {" search ", " sweep "}) {
+    const std::size_t at = key.rfind(word);
+    if (at == std::string::npos) continue;
+    const std::size_t var = at + std::strlen(word);
+    const std::size_t end = key.find_first_of(" ]", var);
+    return end == std::string::npos ? key : key.substr(0, end) + "]";
+  }
+  return key;
+}
+
+// The --set pairs of a series' runs, from its stored inputs.
+std::map<std::string, std::string> set_pairs_of(const db::SeriesRecord& s) {
+  std::map<std::string, std::string> out;
+  try {
+    for (const auto& e : YAML::Load(s.inputs_json)["set"]) {
+      const std::string kv = e.as<std::string>("");
+      const auto eq = kv.find('=');
+      if (eq != std::string::npos) out[kv.substr(0, eq)] = kv.substr(eq + 1);
+    }
+  } catch (const YAML::Exception&) {
+  }
+  return out;
+}
+
+// "wall.laminate: gr_ep → gr_ep_calibrated": the options in which b's runs differ from a's.
+std::string differences(const db::SeriesRecord& a, const db::SeriesRecord& b) {
+  const auto x = set_pairs_of(a), y = set_pairs_of(b);
+  std::string t;
+  std::set<std::string> keys;
+  for (const auto& [k, v] : x) keys.insert(k);
+  for (const auto& [k, v] : y) keys.insert(k);
+  for (const auto& k : keys) {
+    const auto i = x.find(k), j = y.find(k);
+    const std::string u = i == x.end() ? "(unset)" : i->second, v = j == y.end() ? "(unset)" : j->second;
+    if (u != v) t += (t.empty() ? "" : "; ") + k + ": " + u + " → " + v;
+  }
+  if (a.resolution != b.resolution) t += (t.empty() ? "" : "; ") + std::string("resolution: ") + a.resolution + " → " + b.resolution;
+  return t.empty() ? "nothing in their options" : t;
+}
+
+// Point by point: the verdicts of the two series at the values both ran.
+std::string common_verdicts(const SeriesSummary& a, const SeriesSummary& b) {
+  const Axis ax = axis_of(a.rec);
+  std::string t;
+  for (const auto& r : a.runs)
+    for (const auto& q : b.runs)
+      if (std::abs(r.value - q.value) <= 1e-9 * std::max(std::abs(r.value), 1.0))
+        t += (t.empty() ? "" : "; ") + plain_number(r.value * ax.scale) + " " + ax.unit + ": " + r.outcome + " | " +
+             q.outcome;
+  return t.empty() ? "no common value" : t;
+}
+
+// The series of `a` (and of `b`, another study, where given) paired with the
+// series they differ from only in a set value or in their study.
+std::optional<TextTable> side_by_side(const std::vector<SeriesSummary>& a, const std::vector<SeriesSummary>* b,
+                                      const std::string& a_name, const std::string& b_name) {
+  TextTable t{{"series", "beside", "what differs", "threshold", "beside: threshold", "Ê_max,b (MJ/m²)",
+               "beside: Ê_max,b", "Î_max,b (kN s/m²)", "beside: Î_max,b", "verdicts at common values (series | beside)"},
+              {}};
+  auto row = [&](const SeriesSummary& x, const SeriesSummary& y, const std::string& xl, const std::string& yl) {
+    t.rows.push_back({xl, yl, differences(x.rec, y.rec), threshold_cell(x.rec), threshold_cell(y.rec),
+                      metric_cell(x, kEMaxB), metric_cell(y, kEMaxB), metric_cell(x, kIMaxB), metric_cell(y, kIMaxB),
+                      common_verdicts(x, y)});
+  };
+  if (b) {
+    for (const auto& x : a)
+      for (const auto& y : *b)
+        if (x.rec.key == y.rec.key || pair_key(x.rec.key) == pair_key(y.rec.key))
+          row(x, y, a_name + " " + label_of(x.rec), b_name + " " + label_of(y.rec));
+  } else {
+    for (std::size_t i = 0; i < a.size(); ++i)
+      for (std::size_t j = i + 1; j < a.size(); ++j)
+        if (a[i].rec.key != a[j].rec.key && pair_key(a[i].rec.key) == pair_key(a[j].rec.key))
+          row(a[i], a[j], label_of(a[i].rec), label_of(a[j].rec));
+  }
+  if (t.rows.empty()) return std::nullopt;
+  return t;
+}
+
 // A chart left out because its x axis would hold fewer than two values: the
 // report gives its content as a table row instead.
 struct Skipped {
@@ -1195,6 +1280,17 @@ void write_report(const ReportOptions& opt) {
     ss.push_back(summarise(rec, all.back(), store->runs_of_series(rec.id, db::RunKind::Check)));
   }
   std::sort(ss.begin(), ss.end(), [](const auto& a, const auto& b) { return a.rec.ordinal < b.rec.ordinal; });
+  // The study set beside it, read the same way.
+  std::vector<SeriesSummary> other;
+  if (!opt.compare_study.empty()) {
+    const db::StudyRecord* b = nullptr;
+    for (const auto& s : studies)
+      if (s.name == opt.compare_study) b = &s;
+    if (!b) throw ReportError("no study `" + opt.compare_study + "` (--compare) in " + opt.db_path);
+    for (const auto& rec : store->series_of_study(b->id))
+      other.push_back(summarise(rec, store->runs_of_series(rec.id), store->runs_of_series(rec.id, db::RunKind::Check)));
+    std::sort(other.begin(), other.end(), [](const auto& x, const auto& y) { return x.rec.ordinal < y.rec.ordinal; });
+  }
   {
     std::map<std::int64_t, std::vector<db::RunRecord>> by;
     for (std::size_t i = 0; i < all.size(); ++i)
@@ -1228,7 +1324,21 @@ void write_report(const ReportOptions& opt) {
         if (opt.wall_density && s.rec.wall_type == a.wall_type && !a.density_kg_per_m3)
           a.density_kg_per_m3 = opt.wall_density(s.rec);
 
-    const Page page = make_page(*study, ss, charts, skipped, answers, threat, from_study, prov);
+    Page page = make_page(*study, ss, charts, skipped, answers, threat, from_study, prov);
+    // Side by side: after the design answer.
+    const auto pairs = opt.compare_study.empty() ? side_by_side(ss, nullptr, "", "")
+                                                 : side_by_side(ss, &other, study->name, opt.compare_study);
+    if (pairs || !opt.compare_study.empty()) {
+      Section sbs{"Side by side", {}, {}, {}};
+      sbs.paragraphs.push_back(
+          opt.compare_study.empty()
+              ? "Series that differ only in a `set` value (a laminate, say), point by point."
+              : "This study's series beside those of study `" + opt.compare_study +
+                    "` with the same key, or the same key but for a `set` value, point by point.");
+      if (pairs) sbs.tables.push_back(*pairs);
+      else sbs.paragraphs.push_back("No series of the two studies pair up (their keys differ in more than a `set` value).");
+      page.sections.insert(page.sections.begin() + 1, sbs);
+    }
     write_file(tmp / "report.md", markdown_of(page));
     write_file(tmp / "index.html", html_of(page));
 

@@ -34,6 +34,7 @@ struct ReportOptions {
   std::string study;            // empty: the only current study
   std::string out_dir;
   std::optional<Threat> threat;  // given: this; else the study's own (study_threat)
+  std::string compare_study;    // another study of the store, set side by side ("" : none)
   std::string generator_version;  // the whipple that writes the report
   // The threat a study file names (`threat:`), from its stored record.
   std::function<std::optional<Threat>(const db::StudyRecord&)> study_threat;

@@ -94,7 +94,7 @@ void print_pdf(const std::string& browser, const std::string& dir) {
 
 void register_report(CLI::App& app) {
   struct O {
-    std::string db = "whipple.db", study, out, threat;
+    std::string db = "whipple.db", study, out, threat, compare;
     bool pdf = false;
   };
   auto o = std::make_shared<O>();
@@ -107,12 +107,15 @@ void register_report(CLI::App& app) {
   cmd->add_option("--threat", o->threat,
                   "Design answer for this impact: velocity=7km/s,mass=0.11g/cm,shield=1.4mm (any subset); "
                   "default: the study file's `threat:`");
+  cmd->add_option("--compare", o->compare,
+                  "Another study of the store, set side by side with this one series by series (docs/reports.md)");
   cmd->add_flag("--pdf", o->pdf, "Also print the page to DIR/report.pdf with headless Chromium (Debian package chromium)");
   cmd->callback([o]() {
     reports::ReportOptions opt;
     opt.db_path = o->db;
     opt.study = o->study;
     opt.out_dir = o->out;
+    opt.compare_study = o->compare;
     opt.generator_version = solver::output::version_string();
     opt.study_threat = [](const db::StudyRecord& st) -> std::optional<reports::Threat> {
       const auto t = stored_threat(st.spec_text, st.spec_path);

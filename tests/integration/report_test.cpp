@@ -257,6 +257,71 @@ TEST_F(Report, WritesEveryChartWithValidImagesDataRowsAndLinks) {
     EXPECT_NE(md.find(p), std::string::npos) << p;
 }
 
+// Two studies side by side (`--compare`): the series with the same key, one
+// with Table 2's laminate, one with another, point by point. Study B's wall
+// 1 2 mm series is perforated at 3.5 km/s where A's is not.
+TEST_F(Report, TwoStudiesSideBySideSeriesBySeries) {
+  {
+    Store st = Store::open(db, OpenMode::ReadWrite);
+    StudyRecord b;
+    b.name = "fixture-b";
+    b.spec_hash = "beef";
+    b.spec_path = "b.yaml";
+    b.spec_text = "study: {}";
+    b.code_version = "test";
+    const std::int64_t study = st.create_study(b);
+    SeriesRecord r;
+    r.study_id = study;
+    r.key = "wall1-2mm";
+    r.ordinal = 1;
+    r.kind = "threshold";
+    r.wall_type = "1";
+    r.wall_thickness_m = 2e-3;
+    r.projectile_mass_kg_per_m = 0.011;
+    r.shield_thickness_m = 1.4e-3;
+    r.variable = "velocity";
+    r.bracket_lo = r.bound_lo = 2000;
+    r.bracket_hi = r.bound_hi = 6000;
+    r.tolerance = 250;
+    r.resolution = "coarse";
+    r.inputs_json = "{\"set\": [\"wall.type=1\", \"wall.laminate=gr_ep_calibrated\"]}";
+    const std::int64_t id = st.ensure_series(r);
+    for (const auto& [v, outcome] : {std::pair{3000.0, "NP"}, std::pair{3500.0, "P"}}) {
+      const RunRecord run = st.start_run(id, v, (s.dir / ("b" + std::to_string(int(v)))).string(), "h", "", "t", "beef", "c");
+      RunEnd end;
+      end.completed = true;
+      end.outcome = outcome;
+      end.e_max = v == 3000.0 ? 0.5e6 : 0.7e6;
+      st.finish_run(run.id, end, 3);
+    }
+    for (auto rec : st.series_of_study(study)) {
+      rec.state = "converged";
+      rec.threshold = 3250;
+      rec.threshold_uncertainty = 250;
+      st.write_series_result(rec);
+    }
+  }
+  const fs::path out = s.dir / "rep";
+  const Result r = cli(s.dir, {"report", "--db", db, "--study", "fixture", "--compare", "fixture-b", "--out", out.string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string md = slurp(out / "report.md");
+  // The section follows the design answer and pairs S1 with B's S1 only.
+  ASSERT_NE(md.find("## Side by side"), std::string::npos) << md;
+  EXPECT_LT(md.find("## Design answer"), md.find("## Side by side"));
+  EXPECT_LT(md.find("## Side by side"), md.find("## Series"));
+  // Thresholds 3625 ± 125 and 3250 ± 250 m/s; Ê_max,b 0.73 ± 0.03 (A) and
+  // (0.5 + 0.7)/2 ± 0.1 = 0.60 ± 0.10 (B).
+  EXPECT_NE(md.find("| fixture S1 | fixture-b S1 | wall.laminate: (unset) → gr_ep_calibrated; wall.type: (unset) → 1 | "
+                    "3.63 ± 0.13 km/s | 3.3 ± 0.3 km/s | 0.73 ± 0.03 | 0.60 ± 0.10 |"),
+            std::string::npos) << md;
+  EXPECT_NE(md.find("3 km/s: NP \\| NP; 3.5 km/s: NP \\| P"), std::string::npos) << md;
+  EXPECT_EQ(md.find("fixture S2 | fixture-b"), std::string::npos);
+  // An unknown study to compare with: exit 2, nothing written.
+  const fs::path none = s.dir / "none";
+  EXPECT_EQ(cli(s.dir, {"report", "--db", db, "--study", "fixture", "--compare", "nope", "--out", none.string()}).status, 2);
+  EXPECT_FALSE(fs::exists(none));
+}
+
 TEST_F(Report, ReplacesAnExistingReportAndLeavesNoTemporaryDirectory) {
   const fs::path out = s.dir / "rep";
   fs::create_directories(out);

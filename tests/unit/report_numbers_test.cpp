@@ -10,8 +10,10 @@ TEST(ReportNumbers, ValuesAreRoundedToTheirUncertaintysPrecision) {
   // The quickstart's old Ê_max,b as printed before the rule: 4.89804 ± 0.531.
   EXPECT_EQ(with_uncertainty(4.89804, 0.531), "4.9 ± 0.5");
   EXPECT_EQ(with_uncertainty(0.4213, 0.0287, "MJ/m²"), "0.42 ± 0.03 MJ/m²");
-  // A leading 1 keeps two digits: a bisection's half width of 0.125 km/s.
-  EXPECT_EQ(with_uncertainty(3.375, 0.125, "km/s"), "3.38 ± 0.12 km/s");
+  // A leading 1 keeps two digits: a bisection's half width of 0.125 km/s;
+  // halves round away from zero (never a smaller uncertainty than measured).
+  EXPECT_EQ(with_uncertainty(3.375, 0.125, "km/s"), "3.38 ± 0.13 km/s");
+  EXPECT_EQ(with_uncertainty(3.25, 0.25, "km/s"), "3.3 ± 0.3 km/s");
   EXPECT_EQ(with_uncertainty(0.449, 0.015), "0.449 ± 0.015");
   // A digit that carries: 0.096 is 0.10 at one digit, so two places.
   EXPECT_EQ(with_uncertainty(2.4567, 0.096), "2.46 ± 0.10");
