@@ -215,11 +215,14 @@ void render(const fs::path& dir, const Chart& c, const std::string& dat, const s
     throw std::runtime_error("gnuplot failed on " + c.name + ".gp: " + es.str());
 }
 
+std::string check_cell(const db::ResolutionCheck& c);
+
 // Figure 5: Ê_max of every run against the searched variable, the series' Ê_max,b as a line.
 Chart chart_emax(const fs::path& dir, const SeriesSummary& s) {
   const Axis a = axis_of(s.rec);
   Chart c{"emax_" + label_of(s.rec),
-          "Ê_{max} against " + gp_text(a.label) + ", series " + label_of(s.rec) + " (" + gp_text(series_title(s.rec)) + ")",
+          "Ê_{max} against " + gp_text(a.label) + ", series " + label_of(s.rec) + "\\n" + gp_text(series_title(s.rec)) +
+              "; " + gp_text(check_cell(s.check)),
           "Ê_max of each run of series " + label_of(s.rec) + " (" + series_title(s.rec) + "; " + s.rec.key +
               "): perforated runs as crosses, not perforated as open circles; Ê_max,b as the dashed line."};
   std::ostringstream d;
@@ -306,7 +309,8 @@ std::optional<Chart> chart_profile(const fs::path& dir, const SeriesSummary& s) 
   }
   if (ps.empty()) return std::nullopt;
   const Axis a = axis_of(s.rec);
-  Chart c{"profile_" + label_of(s.rec), "Ê(x) along the wall, series " + label_of(s.rec) + " (" + gp_text(series_title(s.rec)) + ")",
+  Chart c{"profile_" + label_of(s.rec), "Ê(x) along the wall, series " + label_of(s.rec) + "\\n" +
+                                            gp_text(series_title(s.rec)) + "; " + gp_text(check_cell(s.check)),
           "Fluence Ê(x) along the wall for the runs of series " + label_of(s.rec) +
               " that define its Ê_max,b bracket, averaged over the sensor's averaging width (the curve whose "
               "maximum is Ê_max) where the runs record it."};
@@ -1130,7 +1134,8 @@ std::string areal_mass_text(const DesignAnswer& a) {
   return (a.upper_bound ? "≤ " + plain_number(m) + " kg/m²" : with_uncertainty(m, u, "kg/m²"));
 }
 
-Section design_section(const std::vector<DesignAnswer>& answers, const std::optional<Threat>& threat, bool from_study) {
+Section design_section(const std::vector<DesignAnswer>& answers, const std::optional<Threat>& threat, bool from_study,
+                       const std::vector<std::string>& predictions) {
   Section s{"Design answer", {}, {}, {}};
   if (!threat) {
     s.paragraphs.push_back("No threat given: add `threat:` to the study file or pass `--threat velocity=...,mass=...,shield=...`.");
@@ -1156,16 +1161,25 @@ Section design_section(const std::vector<DesignAnswer>& answers, const std::opti
   if (lightest)
     s.after.push_back("Lightest wall that holds: type " + lightest->wall_type + ", " + answer_text(*lightest) + ", " +
                       areal_mass_text(*lightest) + ".");
+  if (predictions.empty()) {
+    s.after.push_back("No debris-only run of this threat in the study: a `wall_type: none` sweep at it predicts its "
+                      "verdict on every wall whose limit is known in debris-only load, without a wall run "
+                      "(`whipple predict`).");
+  } else {
+    s.after.push_back("From the threat's debris-only run, against each wall's limit in debris-only load "
+                      "(`whipple predict`):");
+    for (const auto& l : predictions) s.after.push_back("- " + l);
+  }
   return s;
 }
 
 Page make_page(const db::StudyRecord& study, const std::vector<SeriesSummary>& ss, const std::vector<Chart>& charts,
                const std::vector<Skipped>& skipped, const std::vector<DesignAnswer>& answers,
-               const std::optional<Threat>& threat, bool from_study,
+               const std::optional<Threat>& threat, bool from_study, const std::vector<std::string>& predictions,
                const std::vector<std::pair<std::string, std::string>>& prov) {
   Page p;
   p.title = "Ballistic-limit report: " + study.name;
-  p.sections.push_back(design_section(answers, threat, from_study));
+  p.sections.push_back(design_section(answers, threat, from_study, predictions));
   p.sections.push_back({"Series", {}, {series_table(ss)}, {"Tables: [series.csv](series.csv), [runs.csv](runs.csv)"}});
   Section checks{"Resolution checks", {kChecksIntro}, {}, {}};
   const TextTable ct = checks_table(ss);
@@ -1324,7 +1338,9 @@ void write_report(const ReportOptions& opt) {
         if (opt.wall_density && s.rec.wall_type == a.wall_type && !a.density_kg_per_m3)
           a.density_kg_per_m3 = opt.wall_density(s.rec);
 
-    Page page = make_page(*study, ss, charts, skipped, answers, threat, from_study, prov);
+    std::vector<std::string> predictions;
+    if (threat && opt.threat_predictions) predictions = opt.threat_predictions(*study, *threat);
+    Page page = make_page(*study, ss, charts, skipped, answers, threat, from_study, predictions, prov);
     // Side by side: after the design answer.
     const auto pairs = opt.compare_study.empty() ? side_by_side(ss, nullptr, "", "")
                                                  : side_by_side(ss, &other, study->name, opt.compare_study);

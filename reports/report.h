@@ -38,6 +38,10 @@ struct ReportOptions {
   std::string generator_version;  // the whipple that writes the report
   // The threat a study file names (`threat:`), from its stored record.
   std::function<std::optional<Threat>(const db::StudyRecord&)> study_threat;
+  // What the threat's debris-only run predicts on each wall that has a band
+  // of debris-only load (docs/studies.md "Predicting from debris-only runs"),
+  // one line per wall; empty where the study has no debris-only run of it.
+  std::function<std::vector<std::string>(const db::StudyRecord&, const Threat&)> threat_predictions;
   // The mean density of a series' rear wall (kg/m³, its layers by thickness),
   // for the areal mass of the design answer; nullopt where unknown.
   std::function<std::optional<double>(const db::SeriesRecord&)> wall_density;

@@ -15,6 +15,7 @@
 #include "solver/output/run_summary.h"
 #include "study/paper_io.h"
 #include "study/planner.h"
+#include "study/predict.h"
 #include "study/scenario_io.h"
 #include "study/study_spec.h"
 #include "study/units.h"
@@ -92,6 +93,38 @@ void print_pdf(const std::string& browser, const std::string& dir) {
     throw std::runtime_error("headless Chromium could not print " + (d / "index.html").string() + " to PDF");
 }
 
+// The lines of the design answer that the threat's debris-only runs predict
+// (study/predict): one per wall with a band, for each debris-only run whose
+// impact matches the threat where the threat sets it.
+std::vector<std::string> threat_predictions(const std::string& db_path, const db::StudyRecord& st,
+                                            const reports::Threat& t) {
+  std::vector<std::string> out;
+  try {
+    db::Store store = db::Store::open(db_path, db::OpenMode::ReadOnly);
+    const auto series = store.series_of_study(st.id);
+    std::vector<std::vector<db::RunRecord>> runs;
+    for (const auto& s : series) runs.push_back(store.runs_of_series(s.id));
+    const PredictionSet p = predict(series, runs);
+    auto matches = [](const std::optional<double>& given, const std::optional<double>& x) {
+      return !given || (x && std::abs(*given - *x) <= 1e-3 * std::abs(*given));
+    };
+    for (const auto& x : p.predictions) {
+      if (!matches(t.velocity_m_per_s, x.impact.velocity) || !matches(t.projectile_mass_kg_per_m, x.impact.projectile_mass) ||
+          !matches(t.shield_thickness_m, x.impact.shield_thickness))
+        continue;
+      const bool e = x.limit->metric == db::Metric::EMax;
+      const double k = e ? 1e-6 : 1e-3;
+      char b[256];
+      std::snprintf(b, sizeof b, "%s: %s (debris-only %s %.3g %s; the wall's band %.3g to %.3g)", x.limit->title.c_str(),
+                    x.predicted.c_str(), e ? "Ê_max" : "Î_max", *x.load * k, e ? "MJ/m²" : "kN s/m²",
+                    x.limit->safe_load * k, x.limit->fail_load * k);
+      out.push_back(b + (x.actual ? "; its full run: " + *x.actual : std::string()));
+    }
+  } catch (const std::exception&) {
+  }
+  return out;
+}
+
 void register_report(CLI::App& app) {
   struct O {
     std::string db = "whipple.db", study, out, threat, compare;
@@ -123,6 +156,9 @@ void register_report(CLI::App& app) {
       return reports::Threat{t->velocity, t->projectile_mass, t->shield_thickness};
     };
     opt.wall_density = wall_density;
+    opt.threat_predictions = [db = o->db](const db::StudyRecord& st, const reports::Threat& t) {
+      return threat_predictions(db, st, t);
+    };
     try {
       if (!o->threat.empty()) opt.threat = parse_threat(o->threat);
     } catch (const std::invalid_argument& e) {

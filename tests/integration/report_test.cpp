@@ -322,6 +322,46 @@ TEST_F(Report, TwoStudiesSideBySideSeriesBySeries) {
   EXPECT_FALSE(fs::exists(none));
 }
 
+// The design answer from the threat's debris-only run: S1's bracket, 3.5
+// (NP) and 3.75 km/s (P), has debris-only Ê_max 0.5 and 0.6 MJ/m²; the
+// threat at 4 km/s brings 0.8 MJ/m² without the wall: predicted P on wall 1,
+// 2 mm, as its full run at 4 km/s was.
+TEST_F(Report, TheDesignAnswerSaysWhatTheThreatsDebrisOnlyRunPredicts) {
+  {
+    Store st = Store::open(db, OpenMode::ReadWrite);
+    const std::int64_t study = st.studies().at(0).id;
+    SeriesRecord r;
+    r.study_id = study;
+    r.key = "debris";
+    r.ordinal = 9;
+    r.kind = "sweep";
+    r.wall_type = "none";
+    r.projectile_mass_kg_per_m = 0.011;
+    r.shield_thickness_m = 1.4e-3;
+    r.variable = "velocity";
+    r.bracket_lo = r.bound_lo = 3500;
+    r.bracket_hi = r.bound_hi = 4000;
+    r.resolution = "coarse";
+    r.inputs_json = "{}";
+    const std::int64_t id = st.ensure_series(r);
+    for (const auto& [v, e] : {std::pair{3500.0, 0.5e6}, std::pair{3750.0, 0.6e6}, std::pair{4000.0, 0.8e6}}) {
+      const RunRecord run = st.start_run(id, v, (s.dir / ("d" + std::to_string(int(v)))).string(), "h", "", "t", "f00dfeed", "c");
+      RunEnd end;
+      end.completed = true;
+      end.e_max = e;
+      st.finish_run(run.id, end, 3);
+    }
+  }
+  const fs::path out = s.dir / "rep";
+  ASSERT_EQ(cli(s.dir, {"report", "--db", db, "--out", out.string(), "--threat", "velocity=4km/s,mass=0.11g/cm,shield=1.4mm"})
+                .status,
+            0);
+  const std::string md = slurp(out / "report.md");
+  EXPECT_NE(md.find("- wall 1, 2 mm, coarse: P (debris-only Ê_max 0.8 MJ/m²; the wall's band 0.5 to 0.6); its full run: P"),
+            std::string::npos) << md;
+  EXPECT_LT(md.find("its full run: P"), md.find("## Series"));
+}
+
 TEST_F(Report, ReplacesAnExistingReportAndLeavesNoTemporaryDirectory) {
   const fs::path out = s.dir / "rep";
   fs::create_directories(out);
