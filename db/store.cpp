@@ -403,6 +403,12 @@ std::int64_t Store::create_study(const StudyRecord& s) {
   return id;
 }
 
+void Store::update_study_text(std::int64_t id, const std::string& spec_path, const std::string& spec_text) {
+  Stmt q(db_, "UPDATE studies SET spec_path = ?1, spec_text = ?2 WHERE id = ?3");
+  q.bind(1, spec_path).bind(2, spec_text).bind(3, id);
+  q.run();
+}
+
 void Store::archive_study(std::int64_t id) {
   Transaction t(*this);
   Stmt q(db_, "UPDATE studies SET archived = 1 WHERE id = ?1");

@@ -147,6 +147,9 @@ class Store {
   std::vector<StudyRecord> studies();                               // current ones
   std::int64_t create_study(const StudyRecord& s);
   void archive_study(std::int64_t id);
+  // The study file as last run: its text and path, where they changed but
+  // not its hash (a comment, the report's threat, the checkpoint interval).
+  void update_study_text(std::int64_t id, const std::string& spec_path, const std::string& spec_text);
 
   // --- series ---
   // Inserts the series unless one with its key exists; returns its id.

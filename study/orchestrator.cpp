@@ -153,6 +153,11 @@ db::StudyRecord register_study(db::Store& store, const StudySpec& spec, const St
   }
   if (study) {
     if (!opt.quiet) out << "study " << spec.name << ": resuming from " << opt.db_path << "\n";
+    // Same hash, other text (a comment, the threat): the store keeps the file as last run.
+    if (study->spec_text != spec.text || study->spec_path != spec.file) {
+      store.update_study_text(study->id, spec.file, spec.text);
+      study = store.find_study(spec.name);
+    }
     return *study;
   }
   db::StudyRecord r;

@@ -301,6 +301,33 @@ TEST(StudyRun, ChangedStudyFileIsRefusedUnlessNew) {
   EXPECT_EQ(num(st.query("SELECT count(*) FROM studies WHERE archived = 0").rows[0][0]), 1.0);
 }
 
+// A change that decides no run (here a comment and the report's threat)
+// keeps the study and its runs, and the store takes the file as last run, so
+// the report reads the threat the file now names.
+TEST(StudyRun, AThreatAddedToARunStudyKeepsItsRunsAndReachesTheStore) {
+  Scratch s("threat");
+  ASSERT_EQ(cli(s, {"run", kStudy, "--db", s.db(), "--executor", "fake", "--quiet", "--jobs", "2"}, kFastEnv).status, 0);
+  std::string text = slurp(kStudy);
+  const std::string from = "  series:";
+  text.replace(text.find(from), from.size(), "  # the threat of the report\n  threat: {velocity: 3 km/s}\n  series:");
+  const fs::path changed = kData.parent_path() / "data" / ("study_fake_threat_" + std::to_string(getpid()) + ".yaml");
+  std::ofstream(changed) << text;
+  double runs_before = 0;
+  {
+    Store st = Store::open(s.db(), OpenMode::ReadOnly);
+    runs_before = num(st.query("SELECT count(*) FROM runs").rows[0][0]);
+  }
+  const Result r = cli(s, {"run", changed.string(), "--db", s.db(), "--executor", "fake", "--quiet"}, kFastEnv);
+  fs::remove(changed);
+  EXPECT_EQ(r.status, 0) << r.err;
+  Store st = Store::open(s.db(), OpenMode::ReadOnly);
+  EXPECT_EQ(num(st.query("SELECT count(*) FROM studies").rows[0][0]), 1.0);  // none archived
+  EXPECT_EQ(num(st.query("SELECT count(*) FROM runs").rows[0][0]), runs_before);  // nothing run again
+  const auto study = st.studies().at(0);
+  EXPECT_NE(study.spec_text.find("threat: {velocity: 3 km/s}"), std::string::npos);
+  EXPECT_EQ(study.spec_path, changed.string());
+}
+
 TEST(StudyRun, PlanWritesNothingAndCountsRuns) {
   Scratch s("plan");
   const Result r = cli(s, {"plan", kStudy, "--db", s.db(), "--jobs", "2"});

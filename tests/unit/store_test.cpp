@@ -207,8 +207,12 @@ TEST(Store, AKeySeriesShowsItsThresholdInItsOwnUnit) {
   const Table v = s.select_view("limits_view", {{"series", "=", std::string("scale")}});
   ASSERT_EQ(v.rows.size(), 1u);
   for (std::size_t c = 0; c < v.columns.size(); ++c) {
-    if (v.columns[c] == "threshold_display") EXPECT_DOUBLE_EQ(std::get<double>(v.rows[0][c]), 0.2125);
-    if (v.columns[c] == "threshold_unit") EXPECT_EQ(std::get<std::string>(v.rows[0][c]), "");
+    if (v.columns[c] == "threshold_display") {
+      EXPECT_DOUBLE_EQ(std::get<double>(v.rows[0][c]), 0.2125);
+    }
+    if (v.columns[c] == "threshold_unit") {
+      EXPECT_EQ(std::get<std::string>(v.rows[0][c]), "");
+    }
   }
 }
 
