@@ -4,8 +4,8 @@
 # the debris-only sweeps cover every value those searches can visit (their
 # bracket on the 1/8 grid), so every bracketing impact has its debris-only
 # load; twelve threats (none at a searched impact), run debris only and on
-# both walls, score the
-# predictions. About 50 wall runs (minutes each) and 29 debris-only runs (seconds each) at coarse.
+# both walls, score the predictions. About 50 wall runs (minutes each) and
+# 29 debris-only runs (seconds each) at coarse.
 #
 #   build/whipple run bench/predict/predict_check.yaml --db /var/tmp/whipple/predict/p.db --jobs 2
 #   build/whipple predict --db /var/tmp/whipple/predict/p.db
