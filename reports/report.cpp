@@ -109,17 +109,25 @@ std::string label_of(const db::SeriesRecord& s) {
   return l;
 }
 
-// The value a series' runs give `key` with --set (its stored inputs), or "".
-std::string set_value(const db::SeriesRecord& s, const std::string& key) {
+// The --set pairs of a series' runs, from its stored inputs.
+std::map<std::string, std::string> set_pairs_of(const db::SeriesRecord& s) {
+  std::map<std::string, std::string> out;
   try {
-    const YAML::Node n = YAML::Load(s.inputs_json);
-    for (const auto& e : n["set"]) {
+    for (const auto& e : YAML::Load(s.inputs_json)["set"]) {
       const std::string kv = e.as<std::string>("");
-      if (kv.rfind(key + "=", 0) == 0) return kv.substr(key.size() + 1);
+      const auto eq = kv.find('=');
+      if (eq != std::string::npos) out[kv.substr(0, eq)] = kv.substr(eq + 1);
     }
   } catch (const YAML::Exception&) {
   }
-  return "";
+  return out;
+}
+
+// The value a series' runs give `key` with --set, or "".
+std::string set_value(const db::SeriesRecord& s, const std::string& key) {
+  const auto pairs = set_pairs_of(s);
+  const auto it = pairs.find(key);
+  return it == pairs.end() ? std::string() : it->second;
 }
 
 // The laminate a series' wall is made of, as every legend and table names
@@ -132,10 +140,7 @@ std::string laminate_of(const db::SeriesRecord& s) {
   std::string t = m == "gr_ep" ? "Gr/Ep of Table 2" : m;
   if (m.find("calibrated") != std::string::npos) t += " (CALIBRATED, not Table 2)";
   if (!s.variable.empty() && s.variable.rfind("materials.", 0) == 0) t += ", " + s.variable + " searched";
-  for (const char* key : {"materials.gr_ep.failure.scale"}) {
-    const std::string v = set_value(s, key);
-    if (!v.empty()) t += ", strengths × " + v;
-  }
+  if (const std::string v = set_value(s, "materials.gr_ep.failure.scale"); !v.empty()) t += ", strengths × " + v;
   return t;
 }
 
@@ -953,20 +958,6 @@ std::string pair_key(const std::string& key) {
     return end == std::string::npos ? key : key.substr(0, end) + "]";
   }
   return key;
-}
-
-// The --set pairs of a series' runs, from its stored inputs.
-std::map<std::string, std::string> set_pairs_of(const db::SeriesRecord& s) {
-  std::map<std::string, std::string> out;
-  try {
-    for (const auto& e : YAML::Load(s.inputs_json)["set"]) {
-      const std::string kv = e.as<std::string>("");
-      const auto eq = kv.find('=');
-      if (eq != std::string::npos) out[kv.substr(0, eq)] = kv.substr(eq + 1);
-    }
-  } catch (const YAML::Exception&) {
-  }
-  return out;
 }
 
 // "wall.laminate: gr_ep → gr_ep_calibrated": the options in which b's runs differ from a's.
