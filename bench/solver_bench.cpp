@@ -70,6 +70,14 @@ void BM_Derivatives(benchmark::State& state) {
   }
   const double pairs_per_eval = double(sim.pair_interactions() - pairs0) / evaluations;
   state.SetItemsProcessed(evaluations * sim.particles().size());
+  // Where an evaluation's time goes (ms per evaluation, the warm-up included
+  // once): the phases that do not halve with two threads are the serial part.
+  const auto& t = sim.timings();
+  const double per = 1e3 / double(evaluations + 1);
+  state.counters["eos_ms"] = t.eos * per;
+  state.counters["grid_ms"] = t.grid * per;
+  state.counters["pairs_ms"] = t.pairs * per;
+  state.counters["stress_ms"] = t.stress * per;
   state.counters["particles"] = double(sim.particles().size());
   state.counters["pairs/s"] = benchmark::Counter(pairs_per_eval * evaluations, benchmark::Counter::kIsRate);
   state.counters["neighbours"] = pairs_per_eval / sim.particles().size();

@@ -9,10 +9,24 @@ namespace whipple::solver {
 
 void Simulation::rk4_step(double dt) {
   const std::size_t n = ps_.size();
+  double* field[kStateFieldCount];
+  double* start[kStateFieldCount];
+  double* sum[kStateFieldCount];
   for (int f = 0; f < kStateFieldCount; ++f) {
-    y0_[f] = *ps_.state_field(f);
-    acc_[f].assign(n, 0.0);
+    y0_[f].resize(n);
+    acc_[f].resize(n);
+    field[f] = ps_.state_field(f)->data();
+    start[f] = y0_[f].data();
+    sum[f] = acc_[f].data();
   }
+  // Y0 and the zeroed sum in one parallel pass: serial copies of ten fields
+  // would leave the second thread waiting every step.
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i)
+    for (int f = 0; f < kStateFieldCount; ++f) {
+      start[f][i] = field[f][i];
+      sum[f][i] = 0.0;
+    }
   step_average_.resize(n);
 
   // Butcher tableau of classical RK4: stage k is evaluated at

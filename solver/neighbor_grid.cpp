@@ -6,7 +6,54 @@
 #include <stdexcept>
 #include <string>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 namespace whipple::solver {
+
+void NeighborGrid::sort_by_cell(std::size_t n, std::size_t cells) {
+  cell_start_.assign(cells + 1, 0);
+  order_.resize(n);
+  // Below a few thousand particles the team costs more than it saves.
+  const bool threaded = n >= 8192;
+#pragma omp parallel if (threaded)
+  {
+    int team = 1, t = 0;
+#ifdef _OPENMP
+    team = omp_get_num_threads();
+    t = omp_get_thread_num();
+#endif
+#pragma omp single
+    thread_counts_.assign(static_cast<std::size_t>(team) * cells, 0);
+    // Thread t owns indices [lo, hi): the chunks in thread order are the
+    // index order, so offsets taken in that order keep the sort stable and
+    // the result the same for any number of threads.
+    const std::size_t lo = n * t / team, hi = n * (t + 1) / team;
+    std::uint32_t* mine = thread_counts_.data() + static_cast<std::size_t>(t) * cells;
+    for (std::size_t i = lo; i < hi; ++i) ++mine[cell_of_[i]];
+#pragma omp barrier
+    // Per cell: each thread's first slot relative to the cell's start, and
+    // the cell's count.
+#pragma omp for schedule(static)
+    for (std::size_t c = 0; c < cells; ++c) {
+      std::uint32_t run = 0;
+      for (int k = 0; k < team; ++k) {
+        std::uint32_t& v = thread_counts_[static_cast<std::size_t>(k) * cells + c];
+        const std::uint32_t count = v;
+        v = run;
+        run += count;
+      }
+      cell_start_[c + 1] = run;
+    }
+#pragma omp single
+    for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
+    for (std::size_t i = lo; i < hi; ++i) {
+      const std::uint32_t c = cell_of_[i];
+      order_[cell_start_[c] + mine[c]++] = static_cast<std::uint32_t>(i);
+    }
+  }
+}
 
 void NeighborGrid::build(const double* x, const double* y, std::size_t n, double cell_size,
                          const GridGeometry& geometry) {
@@ -49,13 +96,7 @@ void NeighborGrid::build(const double* x, const double* y, std::size_t n, double
     cell_x_[i] = cx; cell_y_[i] = cy;
     cell_of_[i] = static_cast<std::uint32_t>(cy) * ncx_ + cx;
   }
-  const std::size_t nc = cell_count();
-  cell_start_.assign(nc + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of_[i] + 1];
-  for (std::size_t c = 0; c < nc; ++c) cell_start_[c + 1] += cell_start_[c];
-  cursor_.assign(cell_start_.begin(), cell_start_.end() - 1);
-  order_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) order_[cursor_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+  sort_by_cell(n, cell_count());
   // The same cells as one level, so for_each_candidate_range() also works on
   // this grid for particles with support · h ≤ cell_size.
   Level L;
@@ -105,12 +146,27 @@ void NeighborGrid::build_levels(const double* x, const double* y, const double* 
     std::size_t count = 0;
   };
   std::vector<Box> box(nlevels);
-  for (std::size_t i = 0; i < n; ++i) {
-    Box& b = box[level_of_[i]];
-    b.xmin = std::min(b.xmin, x[i]); b.xmax = std::max(b.xmax, x[i]);
-    b.ymin = std::min(b.ymin, y[i]); b.ymax = std::max(b.ymax, y[i]);
-    b.hmax = std::max(b.hmax, h[i]);
-    ++b.count;
+#pragma omp parallel
+  {
+    std::vector<Box> mine(nlevels);
+#pragma omp for schedule(static) nowait
+    for (std::size_t i = 0; i < n; ++i) {
+      Box& b = mine[level_of_[i]];
+      b.xmin = std::min(b.xmin, x[i]); b.xmax = std::max(b.xmax, x[i]);
+      b.ymin = std::min(b.ymin, y[i]); b.ymax = std::max(b.ymax, y[i]);
+      b.hmax = std::max(b.hmax, h[i]);
+      ++b.count;
+    }
+    // min, max and sums: the same boxes in any merge order.
+#pragma omp critical
+    for (int l = 0; l < nlevels; ++l) {
+      Box& b = box[l];
+      const Box& m = mine[l];
+      b.xmin = std::min(b.xmin, m.xmin); b.xmax = std::max(b.xmax, m.xmax);
+      b.ymin = std::min(b.ymin, m.ymin); b.ymax = std::max(b.ymax, m.ymax);
+      b.hmax = std::max(b.hmax, m.hmax);
+      b.count += m.count;
+    }
   }
   // Each non-empty level gets cells of side support × its largest h.
   std::vector<int> level_index(nlevels, -1);
@@ -160,15 +216,12 @@ void NeighborGrid::build_levels(const double* x, const double* y, const double* 
     const std::size_t bucket = L.sparse ? static_cast<std::size_t>(cy) : static_cast<std::size_t>(cy) * L.ncx + cx;
     cell_of_[i] = static_cast<std::uint32_t>(L.cell_offset + bucket);
   }
-  cell_start_.assign(cells + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of_[i] + 1];
-  for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
-  cursor_.assign(cell_start_.begin(), cell_start_.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) order_[cursor_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+  sort_by_cell(n, cells);
   // Sparse rows: by column, then by index (the order a dense level's counting
   // sort gives), so the traversal order does not depend on the layout.
   for (const Level& L : levels_) {
     if (!L.sparse) continue;
+#pragma omp parallel for schedule(dynamic, 64)
     for (int r = 0; r < L.ncy; ++r) {
       const std::size_t b = L.cell_offset + static_cast<std::size_t>(r);
       auto* first = order_.data() + cell_start_[b];
@@ -179,6 +232,7 @@ void NeighborGrid::build_levels(const double* x, const double* y, const double* 
         });
     }
   }
+#pragma omp parallel for
   for (std::size_t k = 0; k < n; ++k) col_sorted_[k] = cell_x_[order_[k]];
   cell_x_.clear();
 }

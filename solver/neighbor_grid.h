@@ -132,7 +132,8 @@ class NeighborGrid {
  private:
   GridGeometry geometry_;
   int ncx_ = 0, ncy_ = 0;
-  std::vector<std::uint32_t> order_, cell_start_, cursor_;
+  std::vector<std::uint32_t> order_, cell_start_;
+  std::vector<std::uint32_t> thread_counts_;  // per-thread histograms of the counting sort
   std::vector<std::int32_t> cell_x_, cell_y_;
   std::vector<std::uint32_t> cell_of_;
 
@@ -152,6 +153,10 @@ class NeighborGrid {
   std::vector<Level> levels_;
   double support_ = 2.0;
   std::vector<std::uint8_t> level_of_;
+
+  // cell_start_ and order_ from cell_of_: a stable counting sort (particles
+  // of a cell in index order), threaded over contiguous index chunks.
+  void sort_by_cell(std::size_t n, std::size_t cells);
 };
 
 }  // namespace whipple::solver

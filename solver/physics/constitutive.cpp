@@ -12,7 +12,9 @@
 namespace whipple::solver {
 
 void StressRates::resize(std::size_t n) {
-  for (auto* v : {&sxx, &syy, &sxy, &szz}) v->assign(n, 0.0);
+  for (auto* v : {&sxx, &syy, &sxy, &szz}) v->resize(n);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) sxx[i] = syy[i] = sxy[i] = szz[i] = 0.0;
 }
 
 void update_eos(ParticleSet& ps, const Model& model) {

@@ -7,7 +7,12 @@
 namespace whipple::solver {
 
 void Derivatives::resize(std::size_t n) {
-  for (auto* v : {&drho, &dvx, &dvy, &de, &Lxx, &Lxy, &Lyx, &Lyy}) v->assign(n, 0.0);
+  for (auto* v : {&drho, &dvx, &dvy, &de, &Lxx, &Lxy, &Lyx, &Lyy}) v->resize(n);
+  // Zeroed in parallel: a serial fill of eight arrays per evaluation is a
+  // visible share of a two-thread step.
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i)
+    drho[i] = dvx[i] = dvy[i] = de[i] = Lxx[i] = Lxy[i] = Lyx[i] = Lyy[i] = 0.0;
 }
 
 namespace {
