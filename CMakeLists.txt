@@ -85,7 +85,7 @@ endif()
 
 # --- study: scenario and study input, orchestration, the CLI ----------------
 whipple_glob(STUDY_SRC study)
-list(FILTER STUDY_SRC EXCLUDE REGEX ".*/study/main\\.cpp$")
+list(FILTER STUDY_SRC EXCLUDE REGEX ".*/study/cli/main\\.cpp$")
 add_library(whipple_study STATIC ${STUDY_SRC})
 target_include_directories(whipple_study PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(whipple_study PUBLIC whipple_solver whipple_db whipple_reports yaml-cpp OpenSSL::Crypto)
@@ -95,7 +95,7 @@ endif()
 target_compile_definitions(whipple_study PUBLIC
   WHIPPLE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
-add_executable(whipple study/main.cpp)
+add_executable(whipple study/cli/main.cpp)
 target_link_libraries(whipple PRIVATE whipple_study)
 
 # --- tests ------------------------------------------------------------------

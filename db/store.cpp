@@ -108,7 +108,7 @@ const char* kSeriesColumns =
 const char* kSeriesColumnsV3 = ", i_max_b, i_max_b_uncertainty, i_max_overlap";
 const char* kSeriesColumnsBeforeV3 = ", NULL, NULL, 0";
 // Version 4; before it the variables were the four named ones, whose units
-// the migration's table gives (the same as study/study_spec's).
+// the migration's table gives (the same as study/input/study_spec's).
 const char* kSeriesColumnsV4 = ", variable_unit, variable_unit_si, failure_side";
 const char* kSeriesColumnsBeforeV4 =
     ", CASE variable WHEN 'velocity' THEN 'km/s' WHEN 'projectile_mass' THEN 'g/cm' ELSE 'mm' END"

@@ -3,6 +3,7 @@
 // Simulation::evaluate_rates().
 #include <chrono>
 
+#include "solver/rk4.h"
 #include "solver/simulation.h"
 
 namespace whipple::solver {
@@ -29,10 +30,8 @@ void Simulation::rk4_step(double dt) {
     }
   step_average_.resize(n);
 
-  // Butcher tableau of classical RK4: stage k is evaluated at
-  // Y0 + c_k Δt K_{k-1}; the step is Y0 + Δt Σ w_k K_k.
-  static constexpr double kStageOffset[4] = {0.0, 0.5, 0.5, 1.0};
-  static constexpr double kWeight[4] = {1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0};
+  using rk4::kStageOffset;
+  using rk4::kWeight;
   double integrate_seconds = 0;
 
   for (int stage = 0; stage < 4; ++stage) {

@@ -111,6 +111,64 @@ void NeighborGrid::build(const double* x, const double* y, std::size_t n, double
   levels_.assign(1, L);
 }
 
+namespace {
+
+// The extent, largest h and count of each smoothing-length level.
+struct LevelBox {
+  double xmin = std::numeric_limits<double>::max(), xmax = -std::numeric_limits<double>::max();
+  double ymin = std::numeric_limits<double>::max(), ymax = -std::numeric_limits<double>::max();
+  double hmax = 0;
+  std::size_t count = 0;
+};
+
+std::vector<LevelBox> level_boxes(const double* x, const double* y, const double* h, std::size_t n,
+                                  const std::vector<std::uint8_t>& level_of, int nlevels) {
+  std::vector<LevelBox> box(nlevels);
+#pragma omp parallel
+  {
+    std::vector<LevelBox> mine(nlevels);
+#pragma omp for schedule(static) nowait
+    for (std::size_t i = 0; i < n; ++i) {
+      LevelBox& b = mine[level_of[i]];
+      b.xmin = std::min(b.xmin, x[i]); b.xmax = std::max(b.xmax, x[i]);
+      b.ymin = std::min(b.ymin, y[i]); b.ymax = std::max(b.ymax, y[i]);
+      b.hmax = std::max(b.hmax, h[i]);
+      ++b.count;
+    }
+    // min, max and sums: the same boxes in any merge order.
+#pragma omp critical
+    for (int l = 0; l < nlevels; ++l) {
+      LevelBox& b = box[l];
+      const LevelBox& m = mine[l];
+      b.xmin = std::min(b.xmin, m.xmin); b.xmax = std::max(b.xmax, m.xmax);
+      b.ymin = std::min(b.ymin, m.ymin); b.ymax = std::max(b.ymax, m.ymax);
+      b.hmax = std::max(b.hmax, m.hmax);
+      b.count += m.count;
+    }
+  }
+  return box;
+}
+
+}  // namespace
+
+void NeighborGrid::sort_sparse_rows() {
+  // Sparse rows: by column, then by index (the order a dense level's counting
+  // sort gives), so the traversal order does not depend on the layout.
+  for (const Level& L : levels_) {
+    if (!L.sparse) continue;
+#pragma omp parallel for schedule(dynamic, 64)
+    for (int r = 0; r < L.ncy; ++r) {
+      const std::size_t b = L.cell_offset + static_cast<std::size_t>(r);
+      auto* first = order_.data() + cell_start_[b];
+      auto* last = order_.data() + cell_start_[b + 1];
+      if (last - first > 1)
+        std::sort(first, last, [&](std::uint32_t p, std::uint32_t q) {
+          return cell_x_[p] != cell_x_[q] ? cell_x_[p] < cell_x_[q] : p < q;
+        });
+    }
+  }
+}
+
 void NeighborGrid::build_levels(const double* x, const double* y, const double* h, std::size_t n,
                                 double support, const GridGeometry& geometry) {
   geometry_ = geometry;
@@ -139,40 +197,12 @@ void NeighborGrid::build_levels(const double* x, const double* y, const double* 
     level_of_[i] = static_cast<std::uint8_t>(l);
     nlevels = std::max(nlevels, l + 1);
   }
-  struct Box {
-    double xmin = std::numeric_limits<double>::max(), xmax = -std::numeric_limits<double>::max();
-    double ymin = std::numeric_limits<double>::max(), ymax = -std::numeric_limits<double>::max();
-    double hmax = 0;
-    std::size_t count = 0;
-  };
-  std::vector<Box> box(nlevels);
-#pragma omp parallel
-  {
-    std::vector<Box> mine(nlevels);
-#pragma omp for schedule(static) nowait
-    for (std::size_t i = 0; i < n; ++i) {
-      Box& b = mine[level_of_[i]];
-      b.xmin = std::min(b.xmin, x[i]); b.xmax = std::max(b.xmax, x[i]);
-      b.ymin = std::min(b.ymin, y[i]); b.ymax = std::max(b.ymax, y[i]);
-      b.hmax = std::max(b.hmax, h[i]);
-      ++b.count;
-    }
-    // min, max and sums: the same boxes in any merge order.
-#pragma omp critical
-    for (int l = 0; l < nlevels; ++l) {
-      Box& b = box[l];
-      const Box& m = mine[l];
-      b.xmin = std::min(b.xmin, m.xmin); b.xmax = std::max(b.xmax, m.xmax);
-      b.ymin = std::min(b.ymin, m.ymin); b.ymax = std::max(b.ymax, m.ymax);
-      b.hmax = std::max(b.hmax, m.hmax);
-      b.count += m.count;
-    }
-  }
+  const std::vector<LevelBox> box = level_boxes(x, y, h, n, level_of_, nlevels);
   // Each non-empty level gets cells of side support × its largest h.
   std::vector<int> level_index(nlevels, -1);
   std::size_t cells = 0;
   for (int l = 0; l < nlevels; ++l) {
-    const Box& b = box[l];
+    const LevelBox& b = box[l];
     if (b.count == 0) continue;
     Level L;
     L.h_max = b.hmax;
@@ -217,21 +247,7 @@ void NeighborGrid::build_levels(const double* x, const double* y, const double* 
     cell_of_[i] = static_cast<std::uint32_t>(L.cell_offset + bucket);
   }
   sort_by_cell(n, cells);
-  // Sparse rows: by column, then by index (the order a dense level's counting
-  // sort gives), so the traversal order does not depend on the layout.
-  for (const Level& L : levels_) {
-    if (!L.sparse) continue;
-#pragma omp parallel for schedule(dynamic, 64)
-    for (int r = 0; r < L.ncy; ++r) {
-      const std::size_t b = L.cell_offset + static_cast<std::size_t>(r);
-      auto* first = order_.data() + cell_start_[b];
-      auto* last = order_.data() + cell_start_[b + 1];
-      if (last - first > 1)
-        std::sort(first, last, [&](std::uint32_t p, std::uint32_t q) {
-          return cell_x_[p] != cell_x_[q] ? cell_x_[p] < cell_x_[q] : p < q;
-        });
-    }
-  }
+  sort_sparse_rows();
 #pragma omp parallel for
   for (std::size_t k = 0; k < n; ++k) col_sorted_[k] = cell_x_[order_[k]];
   cell_x_.clear();

@@ -157,6 +157,8 @@ class NeighborGrid {
   // cell_start_ and order_ from cell_of_: a stable counting sort (particles
   // of a cell in index order), threaded over contiguous index chunks.
   void sort_by_cell(std::size_t n, std::size_t cells);
+  // The rows of the sparse levels: by column, then by index.
+  void sort_sparse_rows();
 };
 
 }  // namespace whipple::solver

@@ -40,16 +40,17 @@ double effective_strain_rate(double Lxx, double Lxy, double Lyx, double Lyy) {
 
 namespace {
 
-// Per-layer ply orientation and per-material lamina stiffness, looked up once
-// per call (a few entries) so the particle loops do no validation.
-struct CompositeTables {
+// What the models look up per particle, built once per call (a few entries)
+// so the particle loops do no validation: per-layer ply orientation and
+// per-material lamina stiffness.
+struct StrengthTables {
   std::vector<composite::PlyOrientation> orientation;  // by layer
   std::vector<composite::LaminaStiffness> stiffness;   // by material
   bool any = false;
 };
 
-CompositeTables composite_tables(const Model& model) {
-  CompositeTables t;
+StrengthTables strength_tables(const Model& model) {
+  StrengthTables t;
   t.stiffness.resize(model.materials.size());
   for (std::size_t m = 0; m < model.materials.size(); ++m)
     if (model.materials[m].strength == StrengthModel::Orthotropic) {
@@ -169,84 +170,147 @@ void update_orthotropic(ParticleSet& ps, const Material& mat, composite::PlyOrie
   composite::from_ply(o, s, ps.sxx[i], ps.syy[i], ps.sxy[i], ps.szz[i]);
 }
 
+// --- Johnson-Cook aluminium (eqs. 8, 11, 13-16) ---------------------------
+
+void johnson_cook_stress_rate(const ParticleSet& ps, const Material& mat, const StrengthTables&,
+                              const Derivatives& d, std::size_t i, StressRates& out) {
+  if (ps.flags[i] & (kFailed | kMelted)) return;
+  const double G = mat.jc.shear_modulus;
+  const double exx = d.Lxx[i], eyy = d.Lyy[i];
+  const double exy = 0.5 * (d.Lxy[i] + d.Lyx[i]);
+  const double wxy = 0.5 * (d.Lxy[i] - d.Lyx[i]);  // Ω^{xy}, eq. (10)
+  const double third_tr = (exx + eyy) / 3.0;
+  const double sxx = ps.sxx[i], syy = ps.syy[i], sxy = ps.sxy[i];
+  // eq. (8): ṡ = 2G(ε̇ − ⅓δ tr ε̇) + s·Ωᵀ + Ω·s, with ε̇_zz = 0 (plane strain).
+  out.sxx[i] = 2.0 * G * (exx - third_tr) + 2.0 * sxy * wxy;
+  out.syy[i] = 2.0 * G * (eyy - third_tr) - 2.0 * sxy * wxy;
+  out.sxy[i] = 2.0 * G * exy + wxy * (syy - sxx);
+  out.szz[i] = -2.0 * G * third_tr;
+}
+
+void johnson_cook_update(ParticleSet& ps, const Material& mat, const StrengthTables&, const Derivatives&,
+                         std::size_t i) {
+  const JohnsonCookStrengthParams& jc = mat.jc;
+  const double rate = ps.eps_rate[i];
+  if (ps.temperature[i] >= jc.melt_temperature) ps.flags[i] |= kMelted;
+  else ps.flags[i] &= ~kMelted;
+  if (ps.flags[i] & (kFailed | kMelted)) {
+    ps.sxx[i] = ps.syy[i] = ps.sxy[i] = ps.szz[i] = 0.0;
+    return;
+  }
+
+  const double sxx = ps.sxx[i], syy = ps.syy[i], sxy = ps.sxy[i], szz = ps.szz[i];
+  const double J2 = 0.5 * (sxx * sxx + syy * syy + szz * szz) + sxy * sxy;
+  const double sigma_bar = std::sqrt(3.0 * J2);
+  const double yield = johnson_cook_yield(jc, ps.eps_p[i], rate, ps.temperature[i]);
+  double d_eps = 0.0;
+  double sigma_eff = sigma_bar;
+  if (sigma_bar > yield) {
+    // Radial return to the von Mises surface, eq. (11); the excess
+    // equivalent stress over 3G is the plastic strain increment.
+    const double scale = yield / sigma_bar;
+    ps.sxx[i] *= scale; ps.syy[i] *= scale; ps.sxy[i] *= scale; ps.szz[i] *= scale;
+    d_eps = (sigma_bar - yield) / (3.0 * jc.shear_modulus);
+    ps.eps_p[i] += d_eps;
+    sigma_eff = yield;
+  }
+  if (mat.damage.enabled && d_eps > 0.0 && ps.p[i] < 0.0) {
+    // eq. (15): only plastic strain accrued under tensile mean stress.
+    const double ef = johnson_cook_fracture_strain(mat.damage, jc, ps.p[i], sigma_eff, rate,
+                                                   ps.temperature[i]);
+    ps.damage[i] = std::min(1.0, ps.damage[i] + d_eps / ef);
+    if (ps.damage[i] >= 1.0) {
+      ps.flags[i] |= kFailed;
+      ps.sxx[i] = ps.syy[i] = ps.sxy[i] = ps.szz[i] = 0.0;
+      ps.p[i] = std::max(ps.p[i], 0.0);
+    }
+  }
+}
+
+// Failed (D = 1) or melted aluminium carries no deviatoric stress, so no
+// shear stiffness adds to its wave speed. (Kept there, 4G/3ρ grows without
+// bound as such a particle expands in the debris cloud and drives the time
+// step of eq. (23) towards zero.)
+double johnson_cook_extra_modulus(const ParticleSet& ps, const Material& mat, const Model&, std::size_t i) {
+  return (ps.flags[i] & (kFailed | kMelted)) ? 0.0 : 4.0 / 3.0 * mat.jc.shear_modulus;
+}
+
+// --- the orthotropic Gr/Ep lamina (eq. 12, Table 2) ------------------------
+
+void lamina_stress_rate(const ParticleSet& ps, const Material& mat, const StrengthTables& t,
+                        const Derivatives& d, std::size_t i, StressRates& out) {
+  if (ps.flags[i] & kFailed) return;
+  orthotropic_stress_rate(ps, mat, t.stiffness[ps.material[i]], t.orientation[ps.layer[i]], d, i, out);
+}
+
+void lamina_update(ParticleSet& ps, const Material& mat, const StrengthTables& t, const Derivatives& avg,
+                   std::size_t i) {
+  update_orthotropic(ps, mat, t.orientation[ps.layer[i]], avg, i);
+}
+
+// The ply's stiffest in-plane longitudinal modulus is carried by the EOS's
+// a1 = ρ0 c0² plus the stored-stress part C − a1, scaled by ρ/ρ0 once a
+// cracked ply has opened up (orthotropic_stress_rate).
+double lamina_extra_modulus(const ParticleSet& ps, const Material& mat, const Model& model, std::size_t i) {
+  if (ps.flags[i] & kFailed) return 0.0;
+  const auto o = composite::ply_orientation(model.layers[ps.layer[i]].ply_angle_deg);
+  const double stored = composite::in_plane_longitudinal_modulus(mat.composite, o) -
+                        mat.eos.rho0 * mat.eos.c0 * mat.eos.c0;
+  return std::max(0.0, stored) * opened_ply_scale(ps, mat, i);
+}
+
+// --- hydrodynamic (EOS only) -----------------------------------------------
+
+void no_stress_rate(const ParticleSet&, const Material&, const StrengthTables&, const Derivatives&, std::size_t,
+                    StressRates&) {}
+void no_update(ParticleSet&, const Material&, const StrengthTables&, const Derivatives&, std::size_t) {}
+double no_extra_modulus(const ParticleSet&, const Material&, const Model&, std::size_t) { return 0.0; }
+
+// A material model is one entry of this table, chosen by Material::strength:
+// its stress rate (per RK4 stage), its update after a step (yield, plastic
+// strain, damage or ply failure) and the modulus it adds to the signal
+// speed of the time step, eq. (23).
+struct StrengthModelEntry {
+  void (*stress_rate)(const ParticleSet&, const Material&, const StrengthTables&, const Derivatives&,
+                      std::size_t, StressRates&);
+  void (*update)(ParticleSet&, const Material&, const StrengthTables&, const Derivatives&, std::size_t);
+  double (*extra_modulus)(const ParticleSet&, const Material&, const Model&, std::size_t);
+};
+
+const StrengthModelEntry& entry_of(StrengthModel m) {
+  static const StrengthModelEntry hydrodynamic{no_stress_rate, no_update, no_extra_modulus};
+  static const StrengthModelEntry johnson_cook{johnson_cook_stress_rate, johnson_cook_update,
+                                               johnson_cook_extra_modulus};
+  static const StrengthModelEntry lamina{lamina_stress_rate, lamina_update, lamina_extra_modulus};
+  switch (m) {
+    case StrengthModel::JohnsonCook: return johnson_cook;
+    case StrengthModel::Orthotropic: return lamina;
+    case StrengthModel::Hydrodynamic: break;
+  }
+  return hydrodynamic;
+}
+
 }  // namespace
 
 void stress_rates(const ParticleSet& ps, const Model& model, const Derivatives& d, StressRates& out) {
   const std::size_t n = ps.size();
   out.resize(n);
-  const CompositeTables tables = composite_tables(model);
+  const StrengthTables tables = strength_tables(model);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const Material& mat = model.materials[ps.material[i]];
-    if (mat.strength == StrengthModel::Orthotropic) {
-      if (!(ps.flags[i] & kFailed))
-        orthotropic_stress_rate(ps, mat, tables.stiffness[ps.material[i]],
-                                tables.orientation[ps.layer[i]], d, i, out);
-      continue;
-    }
-    if (mat.strength != StrengthModel::JohnsonCook || (ps.flags[i] & (kFailed | kMelted))) continue;
-    const double G = mat.jc.shear_modulus;
-    const double exx = d.Lxx[i], eyy = d.Lyy[i];
-    const double exy = 0.5 * (d.Lxy[i] + d.Lyx[i]);
-    const double wxy = 0.5 * (d.Lxy[i] - d.Lyx[i]);  // Ω^{xy}, eq. (10)
-    const double third_tr = (exx + eyy) / 3.0;
-    const double sxx = ps.sxx[i], syy = ps.syy[i], sxy = ps.sxy[i];
-    // eq. (8): ṡ = 2G(ε̇ − ⅓δ tr ε̇) + s·Ωᵀ + Ω·s, with ε̇_zz = 0 (plane strain).
-    out.sxx[i] = 2.0 * G * (exx - third_tr) + 2.0 * sxy * wxy;
-    out.syy[i] = 2.0 * G * (eyy - third_tr) - 2.0 * sxy * wxy;
-    out.sxy[i] = 2.0 * G * exy + wxy * (syy - sxx);
-    out.szz[i] = -2.0 * G * third_tr;
+    entry_of(mat.strength).stress_rate(ps, mat, tables, d, i, out);
   }
 }
 
 void update_strength_and_failure(ParticleSet& ps, const Model& model, const Derivatives& avg) {
   const std::size_t n = ps.size();
-  const CompositeTables tables = composite_tables(model);
+  const StrengthTables tables = strength_tables(model);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const Material& mat = model.materials[ps.material[i]];
-    const double rate = effective_strain_rate(avg.Lxx[i], avg.Lxy[i], avg.Lyx[i], avg.Lyy[i]);
-    ps.eps_rate[i] = rate;
-    if (mat.strength == StrengthModel::Orthotropic) {
-      update_orthotropic(ps, mat, tables.orientation[ps.layer[i]], avg, i);
-      continue;
-    }
-    if (mat.strength != StrengthModel::JohnsonCook) continue;
-    const JohnsonCookStrengthParams& jc = mat.jc;
-
-    if (ps.temperature[i] >= jc.melt_temperature) ps.flags[i] |= kMelted;
-    else ps.flags[i] &= ~kMelted;
-    if (ps.flags[i] & (kFailed | kMelted)) {
-      ps.sxx[i] = ps.syy[i] = ps.sxy[i] = ps.szz[i] = 0.0;
-      continue;
-    }
-
-    const double sxx = ps.sxx[i], syy = ps.syy[i], sxy = ps.sxy[i], szz = ps.szz[i];
-    const double J2 = 0.5 * (sxx * sxx + syy * syy + szz * szz) + sxy * sxy;
-    const double sigma_bar = std::sqrt(3.0 * J2);
-    const double yield = johnson_cook_yield(jc, ps.eps_p[i], rate, ps.temperature[i]);
-    double d_eps = 0.0;
-    double sigma_eff = sigma_bar;
-    if (sigma_bar > yield) {
-      // Radial return to the von Mises surface, eq. (11); the excess
-      // equivalent stress over 3G is the plastic strain increment.
-      const double scale = yield / sigma_bar;
-      ps.sxx[i] *= scale; ps.syy[i] *= scale; ps.sxy[i] *= scale; ps.szz[i] *= scale;
-      d_eps = (sigma_bar - yield) / (3.0 * jc.shear_modulus);
-      ps.eps_p[i] += d_eps;
-      sigma_eff = yield;
-    }
-    if (mat.damage.enabled && d_eps > 0.0 && ps.p[i] < 0.0) {
-      // eq. (15): only plastic strain accrued under tensile mean stress.
-      const double ef = johnson_cook_fracture_strain(mat.damage, jc, ps.p[i], sigma_eff, rate,
-                                                     ps.temperature[i]);
-      ps.damage[i] = std::min(1.0, ps.damage[i] + d_eps / ef);
-      if (ps.damage[i] >= 1.0) {
-        ps.flags[i] |= kFailed;
-        ps.sxx[i] = ps.syy[i] = ps.sxy[i] = ps.szz[i] = 0.0;
-        ps.p[i] = std::max(ps.p[i], 0.0);
-      }
-    }
+    ps.eps_rate[i] = effective_strain_rate(avg.Lxx[i], avg.Lxy[i], avg.Lyx[i], avg.Lyy[i]);
+    entry_of(mat.strength).update(ps, mat, tables, avg, i);
   }
 }
 
@@ -262,22 +326,7 @@ void limit_failed_expansion(const ParticleSet& ps, const Model& model, Derivativ
 double signal_speed(const ParticleSet& ps, const Model& model, std::size_t i) {
   const Material& mat = model.materials[ps.material[i]];
   const double c = ps.c[i];
-  double extra = 0.0;  // modulus beyond the bulk modulus, Pa
-  // Failed (D = 1) or melted aluminium carries no deviatoric stress, so no
-  // shear stiffness adds to its wave speed. (Kept there, 4G/3ρ grows without
-  // bound as such a particle expands in the debris cloud and drives the time
-  // step of eq. (23) towards zero.)
-  if (mat.strength == StrengthModel::JohnsonCook && !(ps.flags[i] & (kFailed | kMelted)))
-    extra = 4.0 / 3.0 * mat.jc.shear_modulus;
-  else if (mat.strength == StrengthModel::Orthotropic && !(ps.flags[i] & kFailed)) {
-    // The ply's stiffest in-plane longitudinal modulus is carried by the
-    // EOS's a1 = ρ0 c0² plus the stored-stress part C − a1, scaled by ρ/ρ0
-    // once a cracked ply has opened up (orthotropic_stress_rate).
-    const auto o = composite::ply_orientation(model.layers[ps.layer[i]].ply_angle_deg);
-    const double stored = composite::in_plane_longitudinal_modulus(mat.composite, o) -
-                          mat.eos.rho0 * mat.eos.c0 * mat.eos.c0;
-    extra = std::max(0.0, stored) * opened_ply_scale(ps, mat, i);
-  }
+  const double extra = entry_of(mat.strength).extra_modulus(ps, mat, model, i);  // beyond the bulk modulus, Pa
   return std::sqrt(c * c + extra / ps.rho[i]);
 }
 

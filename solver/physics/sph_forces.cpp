@@ -36,7 +36,7 @@ std::uint64_t pair_loop(const ParticleSet& ps, const NeighborGrid& grid,
     const PackedParticle& pi = packed[k];
     const std::uint32_t i = order[k];
     // A sleeping (kInactive) particle keeps zero rates: it is at rest and
-    // unstressed, and its waker (solver/paper_setup.h) activates it before any
+    // unstressed, and its waker (solver/cases/paper_setup.h) activates it before any
     // moving particle comes within a kernel support (docs/walls.md).
     if (ps.flags[i] & kInactive) continue;
     const std::uint8_t* bonded_row = bonded + static_cast<std::size_t>(pi.group) * ngroups;

@@ -25,7 +25,7 @@
 #include <vector>
 
 #include "solver/checkpoint/archive.h"
-#include "study/executor.h"
+#include "study/executors/executor.h"
 #include "support/cli.h"
 #include "support/files.h"
 
@@ -294,7 +294,7 @@ TEST_F(Checkpoint, DamagedForeignOrMissingCheckpointsAreRefusedWithExitStatus2) 
 
 namespace {
 // What the study orchestrator does with a run directory before it restarts
-// a run (study/executor.h): a whole checkpoint is resumed, a damaged one is
+// a run (study/executors/executor.h): a whole checkpoint is resumed, a damaged one is
 // removed with the reason, so the run starts again from t = 0.
 TEST_F(Checkpoint, TheStudyResumesAWholeCheckpointAndRerunsADamagedOneFromTheStart) {
   const fs::path run = stopped_run(scratch_->dir, "orchestrated");

@@ -31,7 +31,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "db/store.h"
-#include "study/executor.h"
+#include "study/executors/executor.h"
 #include "support/files.h"
 
 namespace fs = std::filesystem;

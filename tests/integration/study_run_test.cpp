@@ -21,7 +21,7 @@
 #include <thread>
 
 #include "db/store.h"
-#include "study/executor.h"
+#include "study/executors/executor.h"
 #include "support/cli.h"
 #include "support/files.h"
 

@@ -10,11 +10,13 @@
 #include <vector>
 
 #include "solver/materials/composite.h"
-#include "solver/materials/material_point.h"
+#include "support/material_point.h"
 #include "solver/physics/constitutive.h"
-#include "study/materials_io.h"
+#include "study/input/materials_io.h"
 
 using namespace whipple::solver;
+using whipple::test_support::MaterialPoint;
+using whipple::test_support::VelocityGradient;
 namespace cm = whipple::solver::composite;
 
 namespace {

@@ -17,10 +17,10 @@
 #include <set>
 #include <sstream>
 
-#include "solver/paper_setup.h"
+#include "solver/cases/paper_setup.h"
 #include "solver/scenario.h"
-#include "study/paper_io.h"
-#include "study/scenario_io.h"
+#include "study/input/paper_io.h"
+#include "study/input/scenario_io.h"
 #include "support/paper_materials.h"
 #include "support/files.h"
 
@@ -333,7 +333,7 @@ TEST(PaperSetup, SleepingWallIsAnExactShortcut) {
 }
 
 // ---------------------------------------------------------------------------
-// The `paper:` document, the layup templates and bad input (study/paper_io.h).
+// The `paper:` document, the layup templates and bad input (study/input/paper_io.h).
 
 namespace fs = std::filesystem;
 using whipple::study::InputError;

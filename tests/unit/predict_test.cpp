@@ -8,7 +8,7 @@
 
 #include <sstream>
 
-#include "study/predict.h"
+#include "study/search/predict.h"
 
 using namespace whipple;
 using namespace whipple::study;

@@ -5,7 +5,7 @@
 
 #include <fstream>
 
-#include "study/executor.h"
+#include "study/executors/executor.h"
 #include "support/files.h"
 
 using whipple::study::read_run_result;

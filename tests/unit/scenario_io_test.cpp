@@ -6,8 +6,8 @@
 #include <cmath>
 #include <string>
 
-#include "study/materials_io.h"
-#include "study/scenario_io.h"
+#include "study/input/materials_io.h"
+#include "study/input/scenario_io.h"
 
 namespace ws = whipple::study;
 namespace solver = whipple::solver;

@@ -10,9 +10,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "study/input_error.h"
-#include "study/planner.h"
-#include "study/study_spec.h"
+#include "study/input/input_error.h"
+#include "study/search/planner.h"
+#include "study/input/study_spec.h"
 #include "support/files.h"
 
 using namespace whipple::study;
@@ -234,7 +234,7 @@ std::vector<BadCase> bad_cases() {
       {"negative tolerance", edit(13, "        tolerance: -0.05 km/s"), 13, 20, "tolerance > 0"},
       {"tolerance in the wrong unit", edit(13, "        tolerance: 0.05 mm"), 13, 20, "expected a speed"},
       {"wrong type for max_attempts", edit(3, "  scenario: scen.yaml\n  max_attempts: three"), 4, 17,
-       "(an integer)"},
+       "an integer"},
       {"wrong type for sp_counts_as_failure", edit(3, "  scenario: scen.yaml\n  sp_counts_as_failure: maybe"),
        4, 25, "true or false"},
       {"series not a list", std::string(kValid).substr(0, std::string(kValid).find("  series:")) +

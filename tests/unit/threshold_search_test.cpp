@@ -7,7 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "study/threshold_search.h"
+#include "study/search/threshold_search.h"
 
 using namespace whipple::study;
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <string>
 
-#include "study/units.h"
+#include "study/input/units.h"
 
 namespace u = whipple::study::units;
 namespace k = whipple::study::units::kinds;

@@ -1,3 +1,0 @@
-#include "study/cli.h"
-
-int main(int argc, char** argv) { return whipple::study::run_cli(argc, argv); }

@@ -1,0 +1,103 @@
+#pragma once
+// From a study spec to the store's series records, and the dry run of
+// `whipple plan`: how many runs each series may take and what that costs.
+// Also the derivation of a series' state from its runs, shared by the
+// orchestrator (what to run next) and `whipple status` (what to show).
+#include <iosfwd>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "db/store.h"
+#include "study/input/study_spec.h"
+#include "study/search/threshold_search.h"
+
+namespace whipple::study {
+
+db::SeriesRecord to_record(const StudySpec& study, const SeriesSpec& s, int ordinal);
+SearchSettings search_settings(const db::SeriesRecord& r);
+std::vector<double> sweep_values(const db::SeriesRecord& r);
+// A stored series as a spec again (for its run_overrides) and its scenario,
+// from the record alone: what `whipple converge` reruns. The scenario is
+// empty when the stored inputs cannot be read.
+struct StoredInputs {
+  SeriesSpec spec;
+  std::string scenario;
+};
+StoredInputs stored_inputs(const db::SeriesRecord& r);
+
+// Where a series stands, derived from its runs alone.
+struct SeriesProgress {
+  std::string state;            // pending|searching|converged|no_limit|inconsistent|failed|done
+  std::vector<double> next;     // values to run now
+  std::optional<double> safe, fail;
+  std::optional<double> threshold, threshold_uncertainty;
+  MetricAtLimit e_max_b, i_max_b;
+  std::string message;
+  int completed = 0, running = 0, failed = 0, pending = 0;
+  bool terminal() const { return state != "pending" && state != "searching"; }
+};
+// What guides a series' search: a load guide, or the series of the same
+// study it waits for before it places a value inside its bracket.
+struct SeriesGuide {
+  std::optional<LoadGuide> guide;
+  std::string waiting_for;  // a series key; "" when not waiting
+};
+// `failed` runs have used up their attempts; `max_attempts` is for messages.
+SeriesProgress derive_progress(const db::SeriesRecord& series, const std::vector<db::RunRecord>& runs,
+                               const SeriesGuide& guidance = {});
+
+// The wall a series' runs load (type, thickness, preset, SP rule, scenario,
+// extra settings); "" for debris only and wall-thickness searches.
+std::string wall_identity(const db::SeriesRecord& r);
+// The same without the thickness: the walls whose Ê_max,b at other
+// thicknesses can be interpolated to this one.
+std::string wall_family(const db::SeriesRecord& r);
+// Ê_max,b at `thickness` from (thickness, Ê_max,b) pairs: linear through the
+// two nearest, or proportional to the thickness from a single one.
+double interpolate_limit_load(const std::vector<std::pair<double, double>>& by_thickness, double thickness);
+// The load guide of a guided series (docs/studies.md "Fewer runs per limit"):
+// from the finished series on the same wall of other studies in the store
+// and the earlier series of its own study (it waits for those to finish),
+// its own runs included; none when no such series has a run with an
+// outcome, or no metric separates them (then Ê_max,b of the same wall at
+// other thicknesses, interpolated, when known).
+SeriesGuide same_wall_guide(db::Store& store, const db::SeriesRecord& series);
+void apply_progress(db::SeriesRecord& r, const SeriesProgress& p);
+
+// Estimated seconds of one run per resolution preset, on one core. Coarse:
+// the measured Type 1, 16 mm shots with the auto end (149-224 CPU s,
+// docs/walls.md); default and fine scaled from it by the debris-only runs'
+// cost ratios (8.5x and 12x per halving of the spacing).
+struct CostModel {
+  std::map<std::string, double> seconds_per_run = {
+      {"coarse", 180.0}, {"default", 1500.0}, {"fine", 18000.0}};
+  std::map<std::string, int> measured_runs;  // how many stored runs each figure came from
+};
+// Updates the model from the wall times of completed runs in a database.
+void calibrate_from_store(CostModel& model, db::Store& store);
+
+struct SeriesPlan {
+  std::string key;
+  std::string description;  // "velocity in [2, 4] km/s to 0.05 km/s"
+  int expected_runs = 0;    // when the first bracket straddles the limit
+  int max_runs = 0;         // the worst case, widening included
+  double seconds_per_run = 0;
+};
+std::vector<SeriesPlan> plan_study(const StudySpec& study, const CostModel& model);
+void print_plan(std::ostream& out, const StudySpec& study, const std::vector<SeriesPlan>& plan,
+                const CostModel& model, int jobs, int threads_per_job);
+
+// The state of a stored study: per series its state, bracket, runs,
+// threshold, Ê_max,b and Î_max,b (each with its overlap note), which of them
+// separate the outcomes, and the resolution check; then the runs per state.
+// Derived from the runs, as the orchestrator derives it.
+void print_status(std::ostream& out, db::Store& store, const db::StudyRecord& study);
+// The runs that are running or were interrupted, with the simulated time of
+// their last checkpoint and when it was written (part of print_status).
+void print_runs_in_progress(std::ostream& out, db::Store& store, const db::StudyRecord& study);
+// One line on a series' resolution check: "held at default (E_max,b +1.2%, I_max,b -0.4%)", ...
+std::string check_text(const db::ResolutionCheck& c);
+
+}  // namespace whipple::study

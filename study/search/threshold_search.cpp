@@ -1,0 +1,193 @@
+#include "study/search/threshold_search.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace whipple::study {
+
+const char* to_string(SearchState s) {
+  switch (s) {
+    case SearchState::Searching: return "searching";
+    case SearchState::Converged: return "converged";
+    case SearchState::NoLimitInRange: return "no_limit";
+    case SearchState::Inconsistent: return "inconsistent";
+  }
+  return "?";
+}
+
+namespace {
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+bool seen(const std::vector<Observation>& done, double v) {
+  return std::any_of(done.begin(), done.end(), [&](const Observation& o) { return o.value == v; });
+}
+}  // namespace
+
+std::optional<double> guided_point(double a, double b, double load_a, double load_b, double target,
+                                   double tolerance, double sign) {
+  if (!(load_a > 0) || !(load_b > load_a) || !(target > load_a) || !(target < load_b)) return std::nullopt;
+  const double xa = sign * a, xb = sign * b;
+  if (!(xa > 0) || !(xb > 0)) return std::nullopt;
+  // L = c x^k through both ends: x* = xa (target / La)^(1/k).
+  const double k = std::log(load_b / load_a) / std::log(xb / xa);
+  if (!std::isfinite(k) || k == 0) return std::nullopt;
+  const double limit = sign * xa * std::pow(target / load_a, 1.0 / k);
+  if (!std::isfinite(limit)) return std::nullopt;
+  // Not on the predicted limit itself (a run there leaves it at the end of
+  // the new bracket, for bisection to creep up to) but just across it, on
+  // the side that leaves the smaller bracket: P expected when the limit is
+  // in the lower half, NP in the upper; the run after, from the other side,
+  // then closes a bracket of 0.9 t around it.
+  const double u = limit < 0.5 * (a + b) ? limit + 0.45 * tolerance : limit - 0.45 * tolerance;
+  // The guard: bisection closes a bracket of width W in R = ceil(log2(W/t))
+  // runs; a point that leaves at most t·2^(R−1) on either side keeps that.
+  const double width = b - a;
+  const int R = static_cast<int>(std::ceil(std::log2(width / tolerance) - 1e-12));
+  // (A hair inside t·2^(R−1), so that rounding never leaves a bracket just
+  // over a power-of-two multiple of the tolerance.)
+  const double half_budget = tolerance * std::ldexp(1.0, R - 1) * (1 - 1e-9);
+  const double lo = a + std::max(0.0, width - half_budget), hi = a + std::min(width, half_budget);
+  return std::clamp(u, lo, hi);
+}
+
+std::optional<LoadGuide> load_guide(const std::vector<Observation>& same_wall) {
+  for (db::Metric m : {db::Metric::EMax, db::Metric::IMax}) {
+    const MetricAtLimit sep = metric_at_limit(same_wall, m);
+    if (sep.value && !sep.overlap) return LoadGuide{m, *sep.value};
+  }
+  return std::nullopt;
+}
+
+SearchStatus derive_search(const SearchSettings& s, const std::vector<Observation>& done,
+                           const std::optional<LoadGuide>& guide) {
+  SearchStatus out;
+  // Work in u = ±x so that failure always lies at large u; map back at the end.
+  const double sign = s.failure_side == FailureSide::Above ? 1.0 : -1.0;
+  auto to_x = [&](double u) { return sign * u; };
+  const double u_lo = std::min(sign * s.lo, sign * s.hi);
+  const double u_hi = std::max(sign * s.lo, sign * s.hi);
+  const double ub_lo = std::min(sign * s.bound_lo, sign * s.bound_hi);
+  const double ub_hi = std::max(sign * s.bound_lo, sign * s.bound_hi);
+
+  // The two ends of the first bracket come first (and may run together).
+  for (double x : {s.lo, s.hi})
+    if (!seen(done, x)) out.next.push_back(x);
+  if (!out.next.empty()) return out;
+
+  std::optional<double> a, b;            // largest safe u, smallest failing u
+  double u_min = u_lo, u_max = u_hi;     // the span probed so far
+  for (const Observation& o : done) {
+    const double u = sign * o.value;
+    u_min = std::min(u_min, u);
+    u_max = std::max(u_max, u);
+    if (o.failure) b = b ? std::min(*b, u) : u;
+    else a = a ? std::max(*a, u) : u;
+  }
+  if (a) out.safe = to_x(*a);
+  if (b) out.fail = to_x(*b);
+
+  if (a && b) {
+    if (*a > *b) {
+      out.state = SearchState::Inconsistent;
+      out.message = "outcomes are not monotonic: safe at " + num(to_x(*a)) +
+                    " beyond a failure at " + num(to_x(*b));
+      return out;
+    }
+    const double width = *b - *a;
+    if (width <= s.tolerance) {
+      out.state = SearchState::Converged;
+      out.threshold = to_x(0.5 * (*a + *b));
+      out.threshold_uncertainty = 0.5 * width;
+      return out;
+    }
+    const double mid = 0.5 * (*a + *b);
+    if (mid <= *a || mid >= *b) {  // the bracket is below the resolution of a double
+      out.state = SearchState::Converged;
+      out.threshold = to_x(mid);
+      out.threshold_uncertainty = 0.5 * width;
+      return out;
+    }
+    double next = mid;
+    if (guide && s.guided) {
+      auto load_at = [&](double u) -> std::optional<double> {
+        for (const Observation& o : done)
+          if (sign * o.value == u) return guide->metric == db::Metric::EMax ? o.e_max : o.i_max;
+        return std::nullopt;
+      };
+      const auto la = load_at(*a), lb = load_at(*b);
+      if (la && lb)
+        if (const auto g = guided_point(*a, *b, *la, *lb, guide->target, s.tolerance, sign))
+          if (*g > *a && *g < *b) next = *g;
+    }
+    out.next.push_back(to_x(next));
+    return out;
+  }
+  const double span = u_max - u_min;
+  if (!b) {  // all safe: widen towards failure
+    if (u_max >= ub_hi) {
+      out.state = SearchState::NoLimitInRange;
+      out.message = "no failure up to the bound " + num(to_x(ub_hi));
+      return out;
+    }
+    out.next.push_back(to_x(std::min(u_max + span, ub_hi)));
+    return out;
+  }
+  // all failing: widen towards safety
+  if (u_min <= ub_lo) {
+    out.state = SearchState::NoLimitInRange;
+    out.message = "failure down to the bound " + num(to_x(ub_lo));
+    return out;
+  }
+  out.next.push_back(to_x(std::max(u_min - span, ub_lo)));
+  return out;
+}
+
+MetricAtLimit metric_at_limit(const std::vector<Observation>& done, db::Metric m) {
+  std::vector<db::MetricSample> samples;
+  for (const Observation& o : done) samples.push_back({m == db::Metric::EMax ? o.e_max : o.i_max, o.failure});
+  return db::separate(samples);
+}
+
+int bisection_runs(const SearchSettings& s) {
+  const double w = std::abs(s.hi - s.lo);
+  int k = 0;
+  for (double width = w; width > s.tolerance; width *= 0.5) ++k;
+  return 2 + k;
+}
+
+int max_search_runs(const SearchSettings& s) {
+  // Synthetic thresholds on a fine grid through the bounds and just beyond
+  // them; the search is deterministic, so the worst of them is the bound.
+  const double lo = std::min(s.bound_lo, s.bound_hi), hi = std::max(s.bound_lo, s.bound_hi);
+  const double pad = 0.01 * (hi - lo) + s.tolerance;
+  const int n = 400;
+  int worst = 0;
+  for (int i = 0; i <= n; ++i) {
+    const double t = (lo - pad) + (hi - lo + 2 * pad) * i / n;
+    std::vector<Observation> done;
+    for (int guard = 0; guard < 10000; ++guard) {
+      const SearchStatus st = derive_search(s, done);
+      if (st.state != SearchState::Searching) break;
+      for (double v : st.next) {
+        const bool fail = s.failure_side == FailureSide::Above ? v >= t : v <= t;
+        done.push_back({v, fail, std::nullopt, std::nullopt});
+      }
+    }
+    worst = std::max(worst, static_cast<int>(done.size()));
+  }
+  return worst;
+}
+
+SearchStatus derive_sweep(const std::vector<double>& values, const std::vector<Observation>& done) {
+  SearchStatus out;
+  for (double v : values)
+    if (!seen(done, v)) out.next.push_back(v);
+  out.state = out.next.empty() ? SearchState::Converged : SearchState::Searching;
+  return out;
+}
+
+}  // namespace whipple::study
