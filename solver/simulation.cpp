@@ -7,6 +7,7 @@
 
 #include "solver/checkpoint/archive.h"
 #include "solver/kernel.h"
+#include "solver/packages/packages.h"
 
 namespace whipple::solver {
 
@@ -18,7 +19,7 @@ double seconds_since(Clock::time_point t0) {
 }  // namespace
 
 Simulation::Simulation(Model model, ParticleSet particles, SimulationSettings settings)
-    : model_(std::move(model)), ps_(std::move(particles)), settings_(settings) {
+    : model_(std::move(model)), ps_(std::move(particles)), settings_(settings), packages_(standard_packages()) {
   if (model_.interactions.groups != static_cast<int>(model_.layers.size()))
     model_.interactions.resize(static_cast<int>(model_.layers.size()));
   for (std::size_t i = 0; i < ps_.size(); ++i)
@@ -57,36 +58,12 @@ void Simulation::evaluate_rates() {
 void Simulation::evaluate_stage_rates() { evaluate_rates_with(y0_); }
 
 void Simulation::evaluate_rates_with(const std::vector<double>* switch_state) {
-  auto t0 = Clock::now();
-  update_eos(ps_, model_);
-  timings_.eos += seconds_since(t0);
-
-  t0 = Clock::now();
-  grid_.build_levels(ps_.x.data(), ps_.y.data(), ps_.h.data(), ps_.size(), kernel::kSupport,
-                     settings_.geometry);
-  timings_.grid += seconds_since(t0);
-
-  t0 = Clock::now();
-  forces_.evaluate(ps_, grid_, model_.interactions, settings_.viscosity, rates_, switch_state);
-  limit_failed_expansion(ps_, model_, rates_);
-  pair_interactions_ += forces_.last_pair_count();
-  particle_evaluations_ += ps_.size();
-  timings_.pairs += seconds_since(t0);
-
-  t0 = Clock::now();
-  stress_rates(ps_, model_, rates_, srates_);
-  timings_.stress += seconds_since(t0);
+  for (auto& p : packages_) p->stage_rates(*this, switch_state);
 }
 
 double Simulation::stable_time_step() const {
   double dt = std::numeric_limits<double>::max();
-  const std::size_t n = ps_.size();
-#pragma omp parallel for reduction(min : dt)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double speed = signal_speed(ps_, model_, i) +
-                         std::sqrt(ps_.vx[i] * ps_.vx[i] + ps_.vy[i] * ps_.vy[i]);
-    dt = std::min(dt, settings_.courant * ps_.h[i] / speed);  // eq. (23)
-  }
+  for (const auto& p : packages_) dt = std::min(dt, p->time_step_vote(*this));
   if (settings_.max_time_step > 0) dt = std::min(dt, settings_.max_time_step);
   return dt;
 }
@@ -162,28 +139,16 @@ void Simulation::wrap_periodic() {
   }
 }
 
+// One step of section 2.5, as the packages run it (solver/packages/package.h).
 double Simulation::step() {
-  auto t_adapt = Clock::now();
-  if (adapter_ && adapter_->interval() > 0 && steps_ > 0 && steps_ % adapter_->interval() == 0)
-    adapter_->apply(*this);
-  timings_.adapt += seconds_since(t_adapt);
-
-  remove_outside_domain();
-  if (settings_.reorder_interval > 0 && steps_ % settings_.reorder_interval == 0) reorder_by_cell();
-
-  update_eos(ps_, model_);
+  for (auto& p : packages_) p->before_step(*this);
   double dt = stable_time_step();
   // Land exactly on the end time; steps taken beyond it (by a caller that
   // keeps stepping) use the stable step.
   if (time_ < settings_.end_time && time_ + dt > settings_.end_time) dt = settings_.end_time - time_;
 
   rk4_step(dt);
-
-  auto t0 = Clock::now();
-  update_eos(ps_, model_);
-  update_strength_and_failure(ps_, model_, step_average_);
-  wrap_periodic();
-  timings_.strength += seconds_since(t0);
+  for (auto& p : packages_) p->after_step(*this);
 
   time_ += dt;
   last_dt_ = dt;

@@ -12,6 +12,7 @@
 
 #include "solver/model.h"
 #include "solver/neighbor_grid.h"
+#include "solver/packages/package.h"
 #include "solver/particles.h"
 #include "solver/physics/constitutive.h"
 #include "solver/physics/sph_forces.h"
@@ -164,11 +165,20 @@ class Simulation {
   void check_finite() const;
 
  private:
+  // The packages reach the state they own through the simulation
+  // (solver/packages/packages.h).
+  friend class AdaptivityPackage;
+  friend class BoundariesPackage;
+  friend class ForcesPackage;
+  friend class StrengthPackage;
+
   void evaluate_rates_with(const std::vector<double>* switch_state);
   void remove_outside_domain();
   void reorder_by_cell();
   void wrap_periodic();
   void rk4_step(double dt);
+  // The stage rate of each state field (the integrator's state container).
+  void stage_rate_fields(const double* k[kStateFieldCount]) const;
 
   Model model_;
   ParticleSet ps_;
@@ -180,6 +190,7 @@ class Simulation {
   Derivatives step_average_;            // RK-weighted velocity gradient of the step
   std::vector<double> y0_[kStateFieldCount];
   std::vector<double> acc_[kStateFieldCount];
+  std::vector<std::unique_ptr<Package>> packages_;  // in step order
   std::vector<StepObserver*> observers_;
   ParticleAdapter* adapter_ = nullptr;
   ConservationTotals initial_, removed_;
