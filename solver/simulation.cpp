@@ -5,18 +5,13 @@
 #include <limits>
 #include <sstream>
 
+#include "solver/clock.h"
 #include "solver/checkpoint/archive.h"
 #include "solver/kernel.h"
 #include "solver/packages/packages.h"
 
 namespace whipple::solver {
 
-namespace {
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-}  // namespace
 
 Simulation::Simulation(Model model, ParticleSet particles, SimulationSettings settings)
     : model_(std::move(model)), ps_(std::move(particles)), settings_(settings), packages_(standard_packages()) {

@@ -5,17 +5,12 @@
 #include <limits>
 
 #include "solver/kernel.h"
+#include "solver/clock.h"
 #include "solver/physics/constitutive.h"
 #include "solver/simulation.h"
 
 namespace whipple::solver {
 
-namespace {
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-}  // namespace
 
 void AdaptivityPackage::before_step(Simulation& sim) {
   const auto t0 = Clock::now();
