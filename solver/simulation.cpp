@@ -98,6 +98,19 @@ void Simulation::check_finite() const {
   throw NonFiniteStateError(msg.str(), ps_.id[bad], names[bad_field], time_, steps_);
 }
 
+void Simulation::remove_particles(const std::vector<char>& keep) {
+  for (std::size_t i = 0; i < ps_.size(); ++i) {
+    if (keep[i]) continue;
+    const double m = ps_.mass[i];
+    removed_.mass += m;
+    removed_.momentum_x += m * ps_.vx[i];
+    removed_.momentum_y += m * ps_.vy[i];
+    removed_.kinetic += 0.5 * m * (ps_.vx[i] * ps_.vx[i] + ps_.vy[i] * ps_.vy[i]);
+    removed_.internal += m * ps_.e[i];
+  }
+  ps_.compact(keep);
+}
+
 void Simulation::remove_outside_domain() {
   if (!settings_.has_domain) return;
   const std::size_t n = ps_.size();
@@ -106,16 +119,39 @@ void Simulation::remove_outside_domain() {
   for (std::size_t i = 0; i < n; ++i) {
     const bool inside = ps_.x[i] >= settings_.domain_x0 && ps_.x[i] <= settings_.domain_x1 &&
                         ps_.y[i] >= settings_.domain_y0 && ps_.y[i] <= settings_.domain_y1;
-    if (inside) continue;
-    keep[i] = 0; any = true;
-    const double m = ps_.mass[i];
-    removed_.mass += m;
-    removed_.momentum_x += m * ps_.vx[i];
-    removed_.momentum_y += m * ps_.vy[i];
-    removed_.kinetic += 0.5 * m * (ps_.vx[i] * ps_.vx[i] + ps_.vy[i] * ps_.vy[i]);
-    removed_.internal += m * ps_.e[i];
+    if (!inside) { keep[i] = 0; any = true; }
   }
-  if (any) ps_.compact(keep);
+  if (any) remove_particles(keep);
+}
+
+void Simulation::remove_departed() {
+  if (!settings_.has_departure_line) return;
+  const std::size_t n = ps_.size();
+  std::vector<std::size_t> candidates;
+  for (std::size_t i = 0; i < n; ++i)
+    if (ps_.y[i] > settings_.departure_y && ps_.vy[i] >= 0.0 && !(ps_.flags[i] & kInactive) &&
+        model_.bodies[ps_.body[i]].role != BodyRole::Wall)
+      candidates.push_back(i);
+  if (candidates.empty()) return;
+  // Free flight: no other particle within the support h_i + h_j (the pair
+  // loop's), so no force acts on it and it keeps moving away.
+  grid_.build_levels(ps_.x.data(), ps_.y.data(), ps_.h.data(), n, kernel::kSupport, settings_.geometry);
+  const auto& order = grid_.order();
+  std::vector<char> keep(n, 1);
+  bool any = false;
+  for (const std::size_t i : candidates) {
+    bool alone = true;
+    grid_.for_each_candidate_range(ps_.x[i], ps_.y[i], ps_.h[i], [&](std::uint32_t begin, std::uint32_t end) {
+      for (std::uint32_t k = begin; k < end && alone; ++k) {
+        const std::uint32_t j = order[k];
+        if (j == i) continue;
+        const double dx = ps_.x[i] - ps_.x[j], dy = ps_.y[i] - ps_.y[j], reach = ps_.h[i] + ps_.h[j];
+        if (dx * dx + dy * dy < reach * reach) alone = false;
+      }
+    });
+    if (alone) { keep[i] = 0; any = true; }
+  }
+  if (any) remove_particles(keep);
 }
 
 void Simulation::reorder_by_cell() {

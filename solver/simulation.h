@@ -33,6 +33,12 @@ struct SimulationSettings {
   // are booked as "left the domain" so the balance still closes.
   bool has_domain = false;
   double domain_x0 = 0, domain_x1 = 0, domain_y0 = 0, domain_y1 = 0;
+  // Debris that can no longer reach this line (the sensor line above the
+  // wall): above it, moving up or level (u_y ≥ 0) and in free flight (no
+  // particle within its kernel support). Checked every reorder_interval
+  // steps; removed and booked as left the domain, so it no longer sets Δt.
+  bool has_departure_line = false;
+  double departure_y = 0;
 };
 
 struct ConservationTotals {
@@ -174,6 +180,9 @@ class Simulation {
 
   void evaluate_rates_with(const std::vector<double>* switch_state);
   void remove_outside_domain();
+  void remove_departed();
+  // Removes the particles with keep[i] == 0, booking what they carry.
+  void remove_particles(const std::vector<char>& keep);
   void reorder_by_cell();
   void wrap_periodic();
   void rk4_step(double dt);

@@ -236,6 +236,12 @@ PaperSetup build_paper_setup(const PaperParams& p) {
   st.domain_x1 = half + 0.05 * p.wall_width;
   st.domain_y0 = -p.wall_thickness - 2.0 * p.standoff;
   st.domain_y1 = y_shield + Hd + a + 0.5 * p.standoff;
+  // Debris above the sensor line flying up in free flight can reach neither
+  // the line nor the wall: with remove_departed it leaves the run
+  // (docs/walls.md "Departed debris"). A lone compressed fragment flying off
+  // sideways otherwise sets the time step for the rest of the run.
+  st.has_departure_line = p.remove_departed;
+  st.departure_y = out.sensor.y_line;
   return out;
 }
 
@@ -323,6 +329,7 @@ void PaperSummary::write_json(output::JsonWriter& w) const {
   w.field("reference_time_s", setup_.reference_time);
   w.field("sensor_line_y_m", setup_.sensor.y_line);
   w.field("sleep_wall", setup_.sleep_wall);
+  w.field("remove_departed", setup_.scenario.settings.has_departure_line);
   if (setup_.sleep_wall && waker_ && waker_->awake()) w.field("wall_woke_s", waker_->wake_time());
   w.end_object();
 }

@@ -73,6 +73,7 @@ struct PaperParams {
   bool bonded = true;                 // false: the layup's bonded pairs become contacts
   PaperResolution resolution = paper_resolution("default");
   bool sleep_wall = true;             // kInactive wall until debris approaches
+  bool remove_departed = false;       // debris flying up past the sensor line in free flight leaves
 
   // End time: end_time if positive (a fixed end); else the run ends when
   // its verdict is settled (run_end, solver/sensors/run_end.h), at the latest

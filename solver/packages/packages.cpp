@@ -21,8 +21,10 @@ void AdaptivityPackage::before_step(Simulation& sim) {
 
 void BoundariesPackage::before_step(Simulation& sim) {
   sim.remove_outside_domain();
-  if (sim.settings_.reorder_interval > 0 && sim.steps_ % sim.settings_.reorder_interval == 0)
+  if (sim.settings_.reorder_interval > 0 && sim.steps_ % sim.settings_.reorder_interval == 0) {
+    sim.remove_departed();
     sim.reorder_by_cell();
+  }
 }
 
 void BoundariesPackage::after_step(Simulation& sim) { sim.wrap_periodic(); }

@@ -410,6 +410,7 @@ PaperInput read_paper_input(const YamlDocument& doc, const YAML::Node& main) {
   in.check_every = 2e-6;
   if (r.has("outcome")) read_outcome(doc, r.get("outcome"), p, in);
   p.sleep_wall = r.boolean("sleep_wall", true);
+  p.remove_departed = r.boolean("remove_departed", false);
   if (r.has("adaptivity")) read_adaptivity(doc, r.get("adaptivity"), in);
   r.finish();
   return in;
