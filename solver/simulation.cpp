@@ -12,7 +12,6 @@
 
 namespace whipple::solver {
 
-
 Simulation::Simulation(Model model, ParticleSet particles, SimulationSettings settings)
     : model_(std::move(model)), ps_(std::move(particles)), settings_(settings), packages_(standard_packages()) {
   if (model_.interactions.groups != static_cast<int>(model_.layers.size()))
@@ -124,15 +123,15 @@ void Simulation::remove_outside_domain() {
   if (any) remove_particles(keep);
 }
 
-void Simulation::remove_departed() {
-  if (!settings_.has_departure_line) return;
+bool Simulation::remove_departed() {
+  if (!settings_.has_departure_line) return false;
   const std::size_t n = ps_.size();
   std::vector<std::size_t> candidates;
   for (std::size_t i = 0; i < n; ++i)
     if (ps_.y[i] > settings_.departure_y && ps_.vy[i] >= 0.0 && !(ps_.flags[i] & kInactive) &&
         model_.bodies[ps_.body[i]].role != BodyRole::Wall)
       candidates.push_back(i);
-  if (candidates.empty()) return;
+  if (candidates.empty()) return false;
   // Free flight: no other particle within the support h_i + h_j (the pair
   // loop's), so no force acts on it and it keeps moving away.
   grid_.build_levels(ps_.x.data(), ps_.y.data(), ps_.h.data(), n, kernel::kSupport, settings_.geometry);
@@ -152,11 +151,13 @@ void Simulation::remove_departed() {
     if (alone) { keep[i] = 0; any = true; }
   }
   if (any) remove_particles(keep);
+  return !any;
 }
 
-void Simulation::reorder_by_cell() {
-  grid_.build_levels(ps_.x.data(), ps_.y.data(), ps_.h.data(), ps_.size(), kernel::kSupport,
-                     settings_.geometry);
+void Simulation::reorder_by_cell(bool grid_current) {
+  if (!grid_current)
+    grid_.build_levels(ps_.x.data(), ps_.y.data(), ps_.h.data(), ps_.size(), kernel::kSupport,
+                       settings_.geometry);
   std::vector<std::size_t> order(grid_.order().begin(), grid_.order().end());
   ps_.permute(order);
 }

@@ -180,10 +180,12 @@ class Simulation {
 
   void evaluate_rates_with(const std::vector<double>* switch_state);
   void remove_outside_domain();
-  void remove_departed();
+  // Returns whether grid_ now holds the current particles (built here, and
+  // nothing was removed), so the reorder that follows can reuse it.
+  bool remove_departed();
   // Removes the particles with keep[i] == 0, booking what they carry.
   void remove_particles(const std::vector<char>& keep);
-  void reorder_by_cell();
+  void reorder_by_cell(bool grid_current = false);
   void wrap_periodic();
   void rk4_step(double dt);
   // The stage rate of each state field (the integrator's state container).

@@ -1,5 +1,6 @@
 #include "solver/packages/packages.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -22,8 +23,8 @@ void AdaptivityPackage::before_step(Simulation& sim) {
 void BoundariesPackage::before_step(Simulation& sim) {
   sim.remove_outside_domain();
   if (sim.settings_.reorder_interval > 0 && sim.steps_ % sim.settings_.reorder_interval == 0) {
-    sim.remove_departed();
-    sim.reorder_by_cell();
+    const bool grid_current = sim.remove_departed();
+    sim.reorder_by_cell(grid_current);
   }
 }
 
@@ -60,10 +61,13 @@ void ForcesPackage::stage_rates(Simulation& sim, const std::vector<double>* swit
   sim.forces_.evaluate(ps, sim.grid_, sim.model_.interactions, sim.settings_.viscosity, d, switch_state);
   limit_failed_expansion(ps, sim.model_, d);
   // A driven particle keeps its prescribed velocity: no acceleration.
-  const std::size_t n = ps.size();
+  const auto& bodies = sim.model_.bodies;
+  if (std::any_of(bodies.begin(), bodies.end(), [](const Body& b) { return b.driven; })) {
+    const std::size_t n = ps.size();
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i)
-    if (ps.flags[i] & kDriven) d.dvx[i] = d.dvy[i] = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (ps.flags[i] & kDriven) d.dvx[i] = d.dvy[i] = 0.0;
+  }
   sim.pair_interactions_ += sim.forces_.last_pair_count();
   sim.particle_evaluations_ += ps.size();
   sim.timings_.pairs += seconds_since(t0);
@@ -80,6 +84,7 @@ void StrengthPackage::stage_rates(Simulation& sim, const std::vector<double>*) {
 void StrengthPackage::stage_combined(Simulation& sim, double weight) {
   // The step's velocity gradient, RK-weighted like the state: the strain
   // rate the yield and damage updates read after the step.
+  const auto t0 = Clock::now();
   Derivatives& avg = sim.step_average_;
   const Derivatives& d = sim.rates_;
   const std::size_t n = sim.ps_.size();
@@ -90,6 +95,7 @@ void StrengthPackage::stage_combined(Simulation& sim, double weight) {
     avg.Lyx[i] += weight * d.Lyx[i];
     avg.Lyy[i] += weight * d.Lyy[i];
   }
+  sim.timings_.strength += seconds_since(t0);
 }
 
 void StrengthPackage::after_step(Simulation& sim) {

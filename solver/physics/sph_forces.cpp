@@ -8,8 +8,8 @@ namespace whipple::solver {
 
 void Derivatives::resize(std::size_t n) {
   for (auto* v : {&drho, &dvx, &dvy, &de, &Lxx, &Lxy, &Lyx, &Lyy}) v->resize(n);
-  // Zeroed in parallel: a serial fill of eight arrays per evaluation is a
-  // visible share of a two-thread step.
+  // Zeroed in parallel, so the second thread does not wait on a serial fill
+  // of eight arrays every evaluation.
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i)
     drho[i] = dvx[i] = dvy[i] = de[i] = Lxx[i] = Lxy[i] = Lyx[i] = Lyy[i] = 0.0;

@@ -58,6 +58,14 @@ TEST(DepartedDebris, OnlyTheLoneRisingParticleAboveTheLineLeavesAndIsBooked) {
   EXPECT_DOUBLE_EQ(sim.removed().momentum_x, m_alone * 300.0);
   const ConservationTotals after = sim.totals();
   EXPECT_NEAR(after.mass + sim.removed().mass, before.mass, 1e-15 * before.mass);
+  // The next reorder step removes nothing (the pair keeps each other in
+  // reach) and reorders with the grid the check built: the same particles,
+  // sorted by cell, and nothing more booked.
+  sim.step();
+  EXPECT_EQ(sim.particles().size(), 4u);
+  EXPECT_EQ(count_body(sim, "pair_up"), 2);
+  EXPECT_DOUBLE_EQ(sim.removed().mass, m_alone);
+  EXPECT_NEAR(sim.totals().mass + sim.removed().mass, before.mass, 1e-15 * before.mass);
 }
 
 TEST(DepartedDebris, OffByDefaultNothingLeaves) {
