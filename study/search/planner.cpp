@@ -152,7 +152,49 @@ double interpolate_limit_load(const std::vector<std::pair<double, double>>& by_t
 
 namespace {
 bool series_terminal(const db::SeriesRecord& s) { return s.state != "pending" && s.state != "searching"; }
+
+// The exponents of the debris load in the impact (velocity, mass per
+// length, shield thickness): Ê_max, an energy per area, as V² m′ / H_d;
+// Î_max, a momentum per area, as V m′ / H_d. A prior for where to start,
+// not a result: a wrong one costs no more runs than bisection.
+constexpr double kEnergyExponents[3] = {2.0, 1.0, -1.0};
+constexpr double kImpulseExponents[3] = {1.0, 1.0, -1.0};
 }  // namespace
+
+std::optional<double> predicted_limit(const db::SeriesRecord& series, const LoadGuide& guide,
+                                      const std::vector<ReferenceRun>& references) {
+  int var = -1;
+  if (series.variable == "velocity") var = 0;
+  else if (series.variable == "projectile_mass") var = 1;
+  else if (series.variable == "shield_thickness") var = 2;
+  if (var < 0 || !(guide.target > 0)) return std::nullopt;
+  const double* e = guide.metric == db::Metric::EMax ? kEnergyExponents : kImpulseExponents;
+  const Impact own = impact_of(series, 1.0);  // its variable's component is replaced below
+  const std::optional<double> own_c[3] = {own.velocity, own.projectile_mass, own.shield_thickness};
+  std::vector<double> limits;
+  for (const ReferenceRun& r : references) {
+    const std::optional<double> load = guide.metric == db::Metric::EMax ? r.e_max : r.i_max;
+    const std::optional<double> c[3] = {r.impact.velocity, r.impact.projectile_mass, r.impact.shield_thickness};
+    if (!load || !(*load > 0) || !c[var] || !(*c[var] > 0)) continue;
+    // The reference's load carried to this series' fixed components.
+    double scaled = *load;
+    bool complete = true;
+    for (int k = 0; k < 3; ++k) {
+      if (k == var) continue;
+      if (!c[k] || !own_c[k] || !(*c[k] > 0) || !(*own_c[k] > 0)) { complete = false; break; }
+      scaled *= std::pow(*own_c[k] / *c[k], e[k]);
+    }
+    if (!complete) continue;
+    const double x = *c[var] * std::pow(guide.target / scaled, 1.0 / e[var]);
+    if (std::isfinite(x) && x > 0) limits.push_back(x);
+  }
+  if (limits.empty()) return std::nullopt;
+  // The median: one odd reference (a run far from its own limit, where the
+  // prior scaling is worst) does not move it.
+  std::sort(limits.begin(), limits.end());
+  const std::size_t n = limits.size();
+  return n % 2 ? limits[n / 2] : std::sqrt(limits[n / 2 - 1] * limits[n / 2]);
+}
 
 SeriesGuide same_wall_guide(db::Store& store, const db::SeriesRecord& series) {
   SeriesGuide out;
@@ -165,6 +207,7 @@ SeriesGuide same_wall_guide(db::Store& store, const db::SeriesRecord& series) {
   // finish before it places a value inside its bracket; the first series of
   // a wall waits for none.
   std::vector<Observation> pool = outcome_observations(series, store.runs_of_series(series.id));
+  std::vector<ReferenceRun> references;  // other series' runs on this wall (any thickness)
   bool others = false;
   std::map<double, std::vector<Observation>> other_thickness;
   for (const auto& study : store.studies())
@@ -178,7 +221,11 @@ SeriesGuide same_wall_guide(db::Store& store, const db::SeriesRecord& series) {
         if (before) out.waiting_for = s.key;
         continue;
       }
-      const auto obs = outcome_observations(s, store.runs_of_series(s.id));
+      const auto runs = store.runs_of_series(s.id);
+      const auto obs = outcome_observations(s, runs);
+      for (const auto& r : runs)
+        if (r.state == "completed" && !r.outcome.empty())
+          references.push_back({impact_of(s, r.value), r.e_max, r.i_max});
       if (same) {
         pool.insert(pool.end(), obs.begin(), obs.end());
         others = others || !obs.empty();
@@ -191,6 +238,7 @@ SeriesGuide same_wall_guide(db::Store& store, const db::SeriesRecord& series) {
   // The series' own runs alone say nothing bisection does not know.
   if (others) {
     out.guide = load_guide(pool);
+    if (out.guide) out.guide->predicted_limit = predicted_limit(series, *out.guide, references);
     return out;
   }
   // Else Ê_max,b of the same wall at other thicknesses, interpolated in
@@ -203,7 +251,10 @@ SeriesGuide same_wall_guide(db::Store& store, const db::SeriesRecord& series) {
   }
   if (known.empty()) return out;
   const double target = interpolate_limit_load(known, *series.wall_thickness_m);
-  if (target > 0) out.guide = LoadGuide{db::Metric::EMax, target};
+  if (target > 0) {
+    out.guide = LoadGuide{db::Metric::EMax, target, std::nullopt};
+    out.guide->predicted_limit = predicted_limit(series, *out.guide, references);
+  }
   return out;
 }
 
@@ -258,8 +309,10 @@ SeriesProgress derive_progress(const db::SeriesRecord& series, const std::vector
       if (r.state == "running" || r.state == "pending") flying.push_back(r.value);
     if (!flying.empty()) {
       st.next = flying;
-    } else if (!guidance.waiting_for.empty() && st.safe && st.fail) {
-      st.next.clear();  // the bracket's ends are run; inside it, the series waits
+    } else if (!guidance.waiting_for.empty() && (runs.empty() || (st.safe && st.fail))) {
+      // Before its first run (its guided start needs the guide) or, with its
+      // bracket's ends run, before a value inside it: the series waits.
+      st.next.clear();
       waiting = true;
     }
   }

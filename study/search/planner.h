@@ -11,6 +11,7 @@
 
 #include "db/store.h"
 #include "study/input/study_spec.h"
+#include "study/search/predict.h"
 #include "study/search/threshold_search.h"
 
 namespace whipple::study {
@@ -64,6 +65,19 @@ double interpolate_limit_load(const std::vector<std::pair<double, double>>& by_t
 // outcome, or no metric separates them (then Ê_max,b of the same wall at
 // other thicknesses, interpolated, when known).
 SeriesGuide same_wall_guide(db::Store& store, const db::SeriesRecord& series);
+
+// A completed run of another series on the wall, with its impact and loads.
+struct ReferenceRun {
+  Impact impact;
+  std::optional<double> e_max, i_max;
+};
+// Where this series' load reaches guide.target: each reference's load
+// carried to the series' impact by the debris-load scaling (Ê ∝ V² m′/H_d,
+// Î ∝ V m′/H_d), solved for the series variable, the median over the
+// references; none when the series' variable is not an impact one or an
+// impact component is unknown.
+std::optional<double> predicted_limit(const db::SeriesRecord& series, const LoadGuide& guide,
+                                      const std::vector<ReferenceRun>& references);
 void apply_progress(db::SeriesRecord& r, const SeriesProgress& p);
 
 // Estimated seconds of one run per resolution preset, on one core, for a

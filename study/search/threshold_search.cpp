@@ -54,10 +54,28 @@ std::optional<double> guided_point(double a, double b, double load_a, double loa
   return std::clamp(u, lo, hi);
 }
 
+std::optional<std::pair<double, double>> guided_start(const SearchSettings& s, const LoadGuide& guide) {
+  if (!guide.predicted_limit || !std::isfinite(*guide.predicted_limit)) return std::nullopt;
+  const double sign = s.failure_side == FailureSide::Above ? 1.0 : -1.0;
+  const double u_lo = std::min(sign * s.lo, sign * s.hi), u_hi = std::max(sign * s.lo, sign * s.hi);
+  const double width = u_hi - u_lo, t = s.tolerance;
+  if (!(width > t)) return std::nullopt;
+  const int R = static_cast<int>(std::ceil(std::log2(width / t) - 1e-12));
+  const double half_budget = t * std::ldexp(1.0, R - 1) * (1 - 1e-9);
+  // Both runs fail: [u_lo, p1] must be at most the budget; both safe:
+  // [p2, u_hi] must be. With p2 = p1 + 0.9 t, p1 lies in [lo_p1, hi_p1].
+  const double gap = 0.9 * t;
+  const double lo_p1 = std::max(u_hi - half_budget - gap, u_lo + 1e-9 * width);
+  const double hi_p1 = std::min(u_lo + half_budget, u_hi - gap - 1e-9 * width);
+  if (!(lo_p1 <= hi_p1)) return std::nullopt;
+  const double p1 = std::clamp(sign * *guide.predicted_limit - 0.5 * gap, lo_p1, hi_p1);
+  return std::make_pair(sign * p1, sign * (p1 + gap));
+}
+
 std::optional<LoadGuide> load_guide(const std::vector<Observation>& same_wall) {
   for (db::Metric m : {db::Metric::EMax, db::Metric::IMax}) {
     const MetricAtLimit sep = metric_at_limit(same_wall, m);
-    if (sep.value && !sep.overlap) return LoadGuide{m, *sep.value};
+    if (sep.value && !sep.overlap) return LoadGuide{m, *sep.value, std::nullopt};
   }
   return std::nullopt;
 }
@@ -73,10 +91,23 @@ SearchStatus derive_search(const SearchSettings& s, const std::vector<Observatio
   const double ub_lo = std::min(sign * s.bound_lo, sign * s.bound_hi);
   const double ub_hi = std::max(sign * s.bound_lo, sign * s.bound_hi);
 
-  // The two ends of the first bracket come first (and may run together).
-  for (double x : {s.lo, s.hi})
-    if (!seen(done, x)) out.next.push_back(x);
-  if (!out.next.empty()) return out;
+  // The first runs: the bracket's two ends (together), or the guided
+  // start's pair. A search that began with the pair has a first completed
+  // run at neither end; it runs an end only when both of the pair came out
+  // on the same side (below).
+  const bool at_end = !done.empty() && (done.front().value == s.lo || done.front().value == s.hi);
+  std::optional<std::pair<double, double>> pair;
+  if (done.empty() && guide && s.guided) pair = guided_start(s, *guide);
+  const bool started_by_pair = done.empty() ? pair.has_value() : !at_end;
+  if (done.empty() && pair) {
+    out.next = {pair->first, pair->second};
+    return out;
+  }
+  if (!started_by_pair) {
+    for (double x : {s.lo, s.hi})
+      if (!seen(done, x)) out.next.push_back(x);
+    if (!out.next.empty()) return out;
+  }
 
   std::optional<double> a, b;            // largest safe u, smallest failing u
   double u_min = u_lo, u_max = u_hi;     // the span probed so far
@@ -124,6 +155,16 @@ SearchStatus derive_search(const SearchSettings& s, const std::vector<Observatio
           if (*g > *a && *g < *b) next = *g;
     }
     out.next.push_back(to_x(next));
+    return out;
+  }
+  // Begun by the pair, with all runs on one side: the far end of the first
+  // bracket comes next, as bisection would have run it.
+  if (started_by_pair && !b && !seen(done, to_x(u_hi))) {
+    out.next.push_back(to_x(u_hi));
+    return out;
+  }
+  if (started_by_pair && !a && !seen(done, to_x(u_lo))) {
+    out.next.push_back(to_x(u_lo));
     return out;
   }
   const double span = u_max - u_min;

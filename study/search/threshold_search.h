@@ -21,7 +21,18 @@
 // that bisection closes in one run fewer than the present one, so the search
 // never takes more runs than bisection from the same bracket, and takes
 // fewer whenever the guide puts the point close to the limit.
+//
+// The guided start: when the guide also predicts the limit itself (from the
+// loads of other series' runs on the wall, scaled to this series' impacts),
+// the first two runs are the pair 0.9 tolerances apart across the predicted
+// limit instead of the bracket's ends, placed so that either failed guess
+// leaves a bracket that bisection closes in one run fewer: a good prediction
+// converges in two runs, a wrong one costs at most what bisection would have
+// (the missing end is then run, and the search goes on as above). Which start
+// a series took is read from its runs (its first completed run is at an end
+// or not), so a resumed search goes on the same way.
 #include <optional>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -34,6 +45,9 @@ namespace whipple::study {
 struct LoadGuide {
   db::Metric metric = db::Metric::EMax;
   double target = 0;  // J/m² (Ê) or N s/m² (Î)
+  // The series variable where its load reaches the target, predicted from
+  // other series' runs (planner.h: predicted_limit); none when they cannot.
+  std::optional<double> predicted_limit;
 };
 
 // One completed run. `failure` is P (and SP when the study says SP counts).
@@ -68,6 +82,13 @@ std::optional<LoadGuide> load_guide(const std::vector<Observation>& same_wall);
 // not increasing, or the target outside them). x = sign·u is the variable.
 std::optional<double> guided_point(double a, double b, double load_a, double load_b, double target,
                                    double tolerance, double sign);
+
+// The guided start's pair (u-ordered: the value expected safe, then the one
+// expected to fail) across guide.predicted_limit, shifted as little as
+// needed into the zone where either failed guess leaves at most
+// tol·2^(R−1) of the first bracket (R: bisection's interior runs); none
+// when there is no prediction or no such zone.
+std::optional<std::pair<double, double>> guided_start(const SearchSettings& s, const LoadGuide& guide);
 
 // A metric at the limit (Ê_max,b, Î_max,b): the midpoint between the smallest
 // value of the failing runs and the largest of the safe runs, with half the

@@ -6,8 +6,10 @@
 // threat is then predicted, and scored where a full run exists.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <sstream>
 
+#include "study/search/planner.h"
 #include "study/search/predict.h"
 
 using namespace whipple;
@@ -111,4 +113,43 @@ TEST(Predict, AMissingDebrisOnlyRunIsNamed) {
   ASSERT_EQ(p.missing.size(), 1u);
   EXPECT_NEAR(*p.missing[0].impact.velocity, 3750, 1e-9);
   EXPECT_TRUE(p.limits.empty());
+}
+
+// The guided start's prediction (planner.h: predicted_limit): references on
+// the wall at other impacts, carried by Ê ∝ V² m′ / H_d (Î ∝ V m′ / H_d),
+// give the series' limit exactly when the loads follow that law.
+TEST(Predict, PredictedLimitCarriesReferenceLoadsByTheDebrisScaling) {
+  const double k = 0.71e6 * 1.4e-3 / (3500.0 * 3500.0 * 0.011);  // Ê_max,b = 0.71 MJ/m² at 3.5 km/s
+  auto e_law = [&](double v, double m, double hd) { return k * v * v * m / hd; };
+  std::vector<ReferenceRun> refs;
+  for (double v : {3000.0, 3500.0, 4000.0})
+    refs.push_back({Impact{v, 0.011, 1.4e-3}, e_law(v, 0.011, 1.4e-3), std::nullopt});
+  refs.push_back({Impact{4000.0, 0.02, 2.0e-3}, e_law(4000, 0.02, 2.0e-3), std::nullopt});
+  const LoadGuide guide{db::Metric::EMax, 0.71e6, std::nullopt};
+  // Mass at 4 km/s, 1.4 mm: 0.011 (3.5/4)² kg/m.
+  auto mass = series("m", "1", "projectile_mass");
+  const auto m = predicted_limit(mass, guide, refs);
+  ASSERT_TRUE(m);
+  EXPECT_NEAR(*m, 0.011 * (3.5 / 4) * (3.5 / 4), 1e-12);
+  // Velocity at 0.011 kg/m and a 2.8 mm shield: 3.5 km/s × sqrt(2).
+  auto vel = series("v", "1", "velocity");
+  vel.shield_thickness_m = 2.8e-3;
+  const auto v = predicted_limit(vel, guide, refs);
+  ASSERT_TRUE(v);
+  EXPECT_NEAR(*v, 3500.0 * std::sqrt(2.0), 1e-6);
+  // Shield thickness at 4 km/s, 0.011 kg/m: 1.4 mm (4/3.5)².
+  auto hd = series("h", "1", "shield_thickness");
+  hd.shield_thickness_m.reset();
+  const auto h = predicted_limit(hd, guide, refs);
+  ASSERT_TRUE(h);
+  EXPECT_NEAR(*h, 1.4e-3 * (4 / 3.5) * (4 / 3.5), 1e-15);
+  // Î ∝ V m′ / H_d: 500 N s/m² at 3.5 km/s gives the mass limit 0.011 × 3.5/4.
+  std::vector<ReferenceRun> irefs = {{Impact{3500.0, 0.011, 1.4e-3}, std::nullopt, 500.0}};
+  const auto mi = predicted_limit(mass, LoadGuide{db::Metric::IMax, 500.0, std::nullopt}, irefs);
+  ASSERT_TRUE(mi);
+  EXPECT_NEAR(*mi, 0.011 * 3.5 / 4, 1e-12);
+  // An impact component the series does not fix: no prediction.
+  auto open_shield = series("v2", "1", "velocity");
+  open_shield.shield_thickness_m.reset();
+  EXPECT_FALSE(predicted_limit(open_shield, guide, refs));
 }

@@ -214,7 +214,7 @@ GuidedCount count_guided(const SearchSettings& s, double (*load)(double), double
     std::vector<Observation> runs;
     SearchStatus st;
     for (int guard = 0; guard < 100; ++guard) {
-      st = derive_search(s, runs, LoadGuide{whipple::db::Metric::EMax, guide_factor * lb});
+      st = derive_search(s, runs, LoadGuide{whipple::db::Metric::EMax, guide_factor * lb, std::nullopt});
       if (st.state != SearchState::Searching) break;
       for (double v : st.next) runs.push_back({v, fails(v), load(v), std::nullopt});
     }
@@ -264,6 +264,96 @@ TEST(ThresholdSearch, AnExactGuideSavesAtLeastThirtyPercentOfTheRuns) {
   // to either end, and a limit near an end is then closed by bisection.
   EXPECT_LE(v.guided, 0.7 * v.bisection);
   EXPECT_LE(h.guided, 0.72 * h.bisection);
+}
+
+// The guided start (threshold_search.h): the first two runs across the
+// predicted limit. For every limit in the bracket and a prediction off by
+// up to ±3 tolerances (and far outside the bracket), the search takes no
+// more runs than bisection and finds the limit as well; a prediction within
+// a tenth of a tolerance converges in the pair alone wherever the pair may
+// stand (both failed guesses leaving at most half bisection's budget).
+namespace {
+struct StartCount {
+  int runs = 0, bisection = 0, worse = 0, pair_only = 0, limits = 0;
+  double max_error = 0;
+};
+StartCount count_started(const SearchSettings& s, double (*load)(double), double offset_tol) {
+  StartCount c;
+  const int n = 97;
+  for (int i = 1; i < n; ++i) {
+    const double t = s.lo + (s.hi - s.lo) * i / n;
+    auto fails = [&](double x) { return s.failure_side == FailureSide::Above ? x >= t : x <= t; };
+    const LoadGuide guide{whipple::db::Metric::EMax, load(t), t + offset_tol * s.tolerance};
+    std::vector<Observation> runs, plain;
+    SearchStatus st, sb;
+    for (int guard = 0; guard < 100; ++guard) {
+      st = derive_search(s, runs, guide);
+      if (st.state != SearchState::Searching) break;
+      // The pair's second run may complete first: the search reads the same.
+      std::vector<double> next = st.next;
+      if (next.size() == 2) std::swap(next[0], next[1]);
+      for (double v : next) runs.push_back({v, fails(v), load(v), std::nullopt});
+    }
+    for (int guard = 0; guard < 100; ++guard) {
+      sb = derive_search(s, plain);
+      if (sb.state != SearchState::Searching) break;
+      for (double v : sb.next) plain.push_back({v, fails(v), load(v), std::nullopt});
+    }
+    EXPECT_EQ(st.state, SearchState::Converged);
+    c.runs += static_cast<int>(runs.size());
+    c.bisection += static_cast<int>(plain.size());
+    c.worse += runs.size() > plain.size();
+    c.pair_only += runs.size() == 2;
+    ++c.limits;
+    c.max_error = std::max(c.max_error, std::abs(*st.threshold - t) / s.tolerance);
+  }
+  return c;
+}
+}  // namespace
+
+TEST(ThresholdSearch, GuidedStartNeverTakesMoreRunsThanBisection) {
+  const SearchSettings velocity{2000, 4000, 2000, 4000, 50, FailureSide::Above};
+  const SearchSettings shield{0.5e-3, 3e-3, 0.5e-3, 3e-3, 0.05e-3, FailureSide::Below};
+  for (double off : {-100.0, -3.0, -1.0, -0.5, -0.1, 0.0, 0.1, 0.5, 1.0, 3.0, 100.0}) {
+    for (const auto* st : {&velocity, &shield}) {
+      const StartCount c = count_started(*st, st == &velocity ? velocity_load : shield_load, off);
+      EXPECT_EQ(c.worse, 0) << "prediction off by " << off << " tolerances";
+      EXPECT_LE(c.max_error, 0.5 + 1e-9);
+    }
+  }
+  // Exact: the pair alone converges wherever the zone lets it stand on the
+  // limit. The velocity bracket is 40 tolerances, bisection's budget 64:
+  // either failed guess must leave at most 32, so the pair's first run lies
+  // in [7.1, 32] tolerances from 2 km/s: 24.9 of 40 (62 % of the limits).
+  const StartCount v = count_started(velocity, velocity_load, 0.0);
+  std::printf("guided start, exact prediction: %d runs / %d bisection, %d of %d limits in the pair alone\n",
+              v.runs, v.bisection, v.pair_only, v.limits);
+  EXPECT_GE(v.pair_only, 0.6 * v.limits);
+  EXPECT_LE(v.runs, 0.55 * v.bisection);
+}
+
+TEST(ThresholdSearch, GuidedStartPairIsPlacedAcrossThePrediction) {
+  const SearchSettings velocity{2000, 4000, 2000, 4000, 50, FailureSide::Above};
+  const LoadGuide g{whipple::db::Metric::EMax, 1.0, 3000.0};
+  const auto pair = guided_start(velocity, g);
+  ASSERT_TRUE(pair);
+  EXPECT_DOUBLE_EQ(pair->first, 3000.0 - 0.45 * 50);
+  EXPECT_DOUBLE_EQ(pair->second, 3000.0 + 0.45 * 50);
+  // Beyond the zone (a limit at 3.9 km/s): the pair stands at its edge,
+  // 32 tolerances (1.6 km/s) from the lower end, so that both guesses safe
+  // leave [3.645, 4.0] and both failing [2.0, 3.6].
+  const auto edge = guided_start(velocity, LoadGuide{whipple::db::Metric::EMax, 1.0, 3900.0});
+  ASSERT_TRUE(edge);
+  EXPECT_NEAR(edge->first, 3600.0, 1e-5);
+  EXPECT_NEAR(edge->second, 3645.0, 1e-5);
+  // Shield thickness fails below: the pair is ordered safe (thicker) first.
+  const SearchSettings shield{0.5e-3, 3e-3, 0.5e-3, 3e-3, 0.05e-3, FailureSide::Below};
+  const auto sp = guided_start(shield, LoadGuide{whipple::db::Metric::EMax, 1.0, 1.5e-3});
+  ASSERT_TRUE(sp);
+  EXPECT_NEAR(sp->first, 1.5e-3 + 0.45 * 0.05e-3, 1e-12);
+  EXPECT_NEAR(sp->second, 1.5e-3 - 0.45 * 0.05e-3, 1e-12);
+  // No prediction: no pair.
+  EXPECT_FALSE(guided_start(velocity, LoadGuide{whipple::db::Metric::EMax, 1.0, std::nullopt}));
 }
 
 TEST(ThresholdSearch, GuideFromRunsIsTheSeparatingMetricsMidpoint) {
