@@ -62,12 +62,14 @@ ParticleAdaptivity::ParticleAdaptivity(AdaptivitySettings settings) : settings_(
   settings_.validate();
 }
 
-void ParticleAdaptivity::initialize(const Model& model, const ParticleSet& ps) {
+void ParticleAdaptivity::initialize(const Model& model, const ParticleSet& ps, Symmetry symmetry) {
+  symmetry_ = symmetry;
   int layers = static_cast<int>(model.layers.size());
   for (std::size_t i = 0; i < ps.size(); ++i) layers = std::max(layers, ps.layer[i] + 1);
   spacing_ = mesh_.triangulate(ps, layers);
 
-  // h/Δx of each layer from its initial particles: the lattice has m = ρ0 Δx².
+  // h/Δx of each layer from its initial particles: the lattice has an area
+  // of Δx² per particle (m = ρ0 Δx², or ρ0 r Δx² for a ring).
   h_ratio_.assign(static_cast<std::size_t>(layers), 0.0);
   std::vector<double> count(static_cast<std::size_t>(layers), 0.0);
   for (std::size_t i = 0; i < ps.size(); ++i) {
@@ -77,7 +79,8 @@ void ParticleAdaptivity::initialize(const Model& model, const ParticleSet& ps) {
                                 model.materials[static_cast<std::size_t>(mat)].eos.rho0 > 0
                             ? model.materials[static_cast<std::size_t>(mat)].eos.rho0
                             : ps.rho[i];
-    h_ratio_[l] += ps.h[i] / std::sqrt(ps.mass[i] / rho0);
+    // The lattice radius x0: the ring was made there, with m = ρ0 x0 Δx².
+    h_ratio_[l] += ps.h[i] / std::sqrt(particle_area(symmetry_, ps.mass[i], rho0, ps.x0[i], ps.h[i]));
     count[l] += 1.0;
   }
   for (std::size_t l = 0; l < h_ratio_.size(); ++l) {
@@ -90,8 +93,8 @@ void ParticleAdaptivity::initialize(const Model& model, const ParticleSet& ps) {
   initialized_ = true;
 }
 
-double ParticleAdaptivity::new_h(int layer, double mass, double rho) const {
-  return h_ratio_[static_cast<std::size_t>(layer)] * std::sqrt(mass / rho);
+double ParticleAdaptivity::new_h(int layer, double mass, double rho, double x, double h_hint) const {
+  return h_ratio_[static_cast<std::size_t>(layer)] * std::sqrt(particle_area(symmetry_, mass, rho, x, h_hint));
 }
 
 void ParticleAdaptivity::rebuild_index(const ParticleSet& ps) {
@@ -221,7 +224,7 @@ void ParticleAdaptivity::generate(ParticleSet& ps, const Model& model, const Per
     // particle would lose its neighbours at a stretch its parents survive (the
     // barycentric dual of a fresh vertex is smaller than its true cell);
     // wider, it would widen the neighbour search for everyone.
-    ps.h[q] = std::clamp(new_h(t.layer, M, ps.rho[q]), std::min(ps.h[a], ps.h[b]),
+    ps.h[q] = std::clamp(new_h(t.layer, M, ps.rho[q], ps.x[q], std::min(ps.h[a], ps.h[b])), std::min(ps.h[a], ps.h[b]),
                          std::max(ps.h[a], ps.h[b]));
     const Layer& layer = model.layers[static_cast<std::size_t>(t.layer)];
     ps.layer[q] = t.layer;
@@ -312,7 +315,8 @@ void ParticleAdaptivity::merge(ParticleSet& ps, const GridGeometry& geometry, co
     ps.mass[s] = M;
     // h = (h/Δx) sqrt(m/ρ), no narrower than the wider parent and no wider
     // than the h of the two parents' areas together.
-    ps.h[s] = std::clamp(new_h(layer, M, rho), std::max(hs, hr), std::sqrt(hs * hs + hr * hr));
+    ps.h[s] = std::clamp(new_h(layer, M, rho, ps.x[s], std::max(hs, hr)), std::max(hs, hr),
+                         std::sqrt(hs * hs + hr * hr));
     ps.mass[r] = 0.0;  // gone; zero until the arrays are compacted
     ps.vx[r] = ps.vy[r] = 0.0;
     ps.e[r] = 0.0;
@@ -332,8 +336,10 @@ void ParticleAdaptivity::merge(ParticleSet& ps, const GridGeometry& geometry, co
   mesh_.relabel(representative_);
 }
 
-void ParticleAdaptivity::apply(ParticleSet& ps, const Model& model, const GridGeometry& geometry) {
-  if (!initialized_) initialize(model, ps);
+void ParticleAdaptivity::apply(ParticleSet& ps, const Model& model, const GridGeometry& geometry,
+                               Symmetry symmetry) {
+  if (!initialized_) initialize(model, ps, symmetry);
+  symmetry_ = symmetry;  // a resumed run's adapter learns it here
   const PeriodicX px(geometry);
   rebuild_index(ps);
   drop_broken_elements(ps, px);
@@ -355,7 +361,7 @@ void ParticleAdaptivity::checkpoint(checkpoint::Archive& a) {
 }
 
 void ParticleAdaptivity::apply(Simulation& sim) {
-  apply(sim.particles(), sim.model(), sim.settings().geometry);
+  apply(sim.particles(), sim.model(), sim.settings().geometry, sim.settings().symmetry);
 }
 
 }  // namespace whipple::solver

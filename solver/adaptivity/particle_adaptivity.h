@@ -20,6 +20,12 @@
 //  3. merger: two particles of one layer closer than merge_distance ×
 //     lattice spacing become one at their centre of mass, with their summed
 //     momentum; the kinetic energy lost goes into internal energy.
+//
+// In the axisymmetric mode (docs/axisymmetry.md) particles are rings with
+// mass per radian, m = ρ r A: masses, momenta and energies per radian add
+// as in plane strain, so the same rules conserve mass, axial momentum and
+// energy; only a particle's area, from which h = (h/Δx)·sqrt(A) is sized,
+// is m/(ρ r) instead of m/ρ.
 #include <cstdint>
 #include <functional>
 #include <stdexcept>
@@ -84,10 +90,11 @@ class ParticleAdaptivity final : public ParticleAdapter {
   void checkpoint(checkpoint::Archive& a) override;
 
   // Builds the element mesh from the particles' initial lattice (x0, y0).
-  void initialize(const Model& model, const ParticleSet& ps);
+  void initialize(const Model& model, const ParticleSet& ps, Symmetry symmetry = Symmetry::PlaneStrain);
   bool initialized() const { return initialized_; }
   // The check on a bare particle set (what apply() runs).
-  void apply(ParticleSet& ps, const Model& model, const GridGeometry& geometry = {});
+  void apply(ParticleSet& ps, const Model& model, const GridGeometry& geometry = {},
+             Symmetry symmetry = Symmetry::PlaneStrain);
 
   const AdaptivitySettings& settings() const { return settings_; }
   const ElementMesh& mesh() const { return mesh_; }
@@ -111,7 +118,8 @@ class ParticleAdaptivity final : public ParticleAdapter {
   void drop_broken_elements(const ParticleSet& ps, const PeriodicX& px);
   void generate(ParticleSet& ps, const Model& model, const PeriodicX& px);
   void merge(ParticleSet& ps, const GridGeometry& geometry, const PeriodicX& px);
-  double new_h(int layer, double mass, double rho) const;
+  // h = (h/Δx of the layer)·sqrt(area), the area m/ρ or m/(ρ r) at x.
+  double new_h(int layer, double mass, double rho, double x, double h_hint) const;
 
   AdaptivitySettings settings_;
   ElementMesh mesh_;
@@ -125,6 +133,7 @@ class ParticleAdaptivity final : public ParticleAdapter {
   std::int32_t next_id_ = 0;
   bool initialized_ = false;
   bool cap_reached_ = false;
+  Symmetry symmetry_ = Symmetry::PlaneStrain;  // of the run, set by every apply
   std::uint64_t generated_ = 0, merged_ = 0, dropped_ = 0;
   std::function<void(AdaptEvent, const ParticleSet&)> hook_;
 };

@@ -20,11 +20,6 @@ void Derivatives::resize(std::size_t n) {
 
 namespace {
 
-// Closer to the axis than this (in units of h) a particle's radius is taken
-// as this in the divisions by r: a ring that has drifted onto the axis keeps
-// finite terms (lattice particles start at r ≥ Δx/2 ≈ 0.42 h).
-constexpr double kAxisRadiusFloor = 0.25;
-
 template <bool Periodic, bool Axi>
 std::uint64_t pair_loop(const ParticleSet& ps, const NeighborGrid& grid,
                         const std::vector<PackedParticle>& packed,

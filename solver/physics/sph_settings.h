@@ -12,6 +12,21 @@ namespace whipple::solver {
 //     and the stress update.
 enum class Symmetry { PlaneStrain, Axisymmetric };
 
+// Closer to the axis than this (in units of h) a ring's radius is taken as
+// this in the divisions by r: a ring that has drifted onto the axis keeps
+// finite terms (lattice particles start at r ≥ Δx/2 ≈ 0.42 h).
+constexpr double kAxisRadiusFloor = 0.25;
+
+// The area a particle stands for in the x-y (r-z) plane: m/ρ in plane
+// strain; m/(ρ r) for a ring, whose mass is per radian (m = ρ r A).
+inline double particle_area(Symmetry symmetry, double mass, double rho, double x, double h) {
+  if (symmetry == Symmetry::Axisymmetric) {
+    const double r = x > kAxisRadiusFloor * h ? x : kAxisRadiusFloor * h;
+    return mass / (rho * r);
+  }
+  return mass / rho;
+}
+
 // Monaghan artificial viscosity, eqs. (4)-(6); the paper's a = b = 2.5, ζ = 0.1.
 struct ViscositySettings {
   double a = 2.5;

@@ -340,10 +340,8 @@ void read_outcome(const YamlDocument& doc, const YAML::Node& node, solver::Paper
   o.finish();
 }
 
-namespace {
-
 void read_adaptivity(const YamlDocument& doc, const YAML::Node& a, PaperInput& in) {
-    if (a.IsScalar()) {
+  if (a.IsScalar()) {
     in.adaptivity = read_bool(doc, a);
   } else {
     MapReader ar(doc, a, "`adaptivity`");
@@ -374,8 +372,6 @@ void read_adaptivity(const YamlDocument& doc, const YAML::Node& a, PaperInput& i
     ar.finish();
   }
 }
-
-}  // namespace
 
 PaperInput read_paper_input(const YamlDocument& doc, const YAML::Node& main) {
   PaperInput in;

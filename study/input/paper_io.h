@@ -50,6 +50,8 @@ int use_material(const YamlDocument& doc, const YAML::Node& node, const Material
 // check interval) into the paper parameters and input.
 void read_time(const YamlDocument& doc, const YAML::Node& node, solver::PaperParams& p, PaperInput& in);
 void read_outcome(const YamlDocument& doc, const YAML::Node& node, solver::PaperParams& p, PaperInput& in);
+// `adaptivity:` (docs/adaptivity.md): `true`/`false` or a block of settings.
+void read_adaptivity(const YamlDocument& doc, const YAML::Node& node, PaperInput& in);
 // The observers of an impact run on `sim`: the sleeping wall and its waker,
 // the debris flux sensor, the outcome monitor (with a wall), the
 // wall-decided end (auto end) and the time-step history, each also a

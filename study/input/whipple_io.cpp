@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <memory>
 
+#include "solver/adaptivity/adaptivity_summary.h"
+#include "solver/adaptivity/particle_adaptivity.h"
 #include "solver/cases/whipple_setup.h"
 #include "study/input/materials_io.h"
 #include "study/input/paper_io.h"
@@ -70,6 +72,10 @@ LoadedScenario read_whipple_scenario(const YamlDocument& doc, const YAML::Node& 
   in.check_every = 1e-6;
   if (r.has("time")) read_time(doc, r.get("time"), in.params, in);
   if (r.has("outcome")) read_outcome(doc, r.get("outcome"), in.params, in);
+  // Generation and merger, off unless asked for: the kind's measured
+  // results (docs/whipple.md) are without them.
+  in.adaptivity = false;
+  if (r.has("adaptivity")) read_adaptivity(doc, r.get("adaptivity"), in);
   p.end_time = in.params.end_time;
   p.end_limit = in.params.end_limit;
   p.limit_factor = in.params.limit_factor;
@@ -98,8 +104,16 @@ LoadedScenario read_whipple_scenario(const YamlDocument& doc, const YAML::Node& 
   out.named.emplace_back("bumper", doc.position(main["bumper"]["thickness"]));
   out.named.emplace_back("wall", doc.position(main["wall"]["thickness"]));
   const double check_every = in.check_every, step_every = in.step_history_every;
-  out.extras.push_back([setup, p, check_every, step_every](solver::Simulation& sim, RunExtras& ex) {
+  const bool adapt = in.adaptivity;
+  const solver::AdaptivitySettings adapt_settings = in.adaptivity_settings;
+  out.extras.push_back([setup, p, check_every, step_every, adapt, adapt_settings](solver::Simulation& sim,
+                                                                                  RunExtras& ex) {
     auto waker = attach_impact_observers(setup.impact, check_every, step_every, sim, ex);
+    if (adapt) {
+      auto a = std::make_shared<solver::ParticleAdaptivity>(adapt_settings);
+      ex.adapter = a;
+      ex.contributors.push_back(std::make_shared<solver::AdaptivitySummary>(*a));
+    }
     ex.contributors.push_back(std::make_shared<solver::WhippleSummary>(setup, p, waker));
   });
   return out;

@@ -188,3 +188,22 @@ TEST_F(BadScenario, MissingFileAndBadCommandLine) {
   in >> content;
   EXPECT_EQ(content, "keep");
 }
+
+// The `whipple:` kind's `adaptivity:` block (docs/whipple.md) is checked as
+// the paper kind's: a merge distance at or above half the generation stretch
+// would merge every new ring back into its parents.
+TEST_F(BadScenario, WhippleAdaptivityParameters) {
+  const std::string materials = std::string(WHIPPLE_TEST_SOURCE_DIR) + "/templates/materials.yaml";
+  const std::string text =
+      "whipple:\n"
+      "  materials: " + materials + "\n"
+      "  projectile: {diameter: 2 mm, velocity: 5 km/s, material: aluminium_6061_t6}\n"
+      "  bumper: {thickness: 1.27 mm, material: aluminium_6061_t6}\n"
+      "  standoff: 101.6 mm\n"
+      "  wall: {thickness: 2.54 mm, material: aluminium_6061_t6}\n"
+      "  resolution: coarse\n"
+      "  adaptivity: {merge_distance: 1.5}\n";
+  expect_rejected(text, "8:32", "`merge_distance` (1.5) must be below half of `generation_stretch` (1)");
+  expect_rejected(replaced(text, "{merge_distance: 1.5}", "{interval: 0}"), "8:26",
+                  "`interval` must be a positive number of steps");
+}

@@ -193,6 +193,52 @@ TEST(AdaptivityConservation, NewParticleReproducesALinearVelocityFieldAndTakesIt
   EXPECT_EQ(adapt.mesh().check(), "");
 }
 
+// Axisymmetric (docs/axisymmetry.md): the plate's particles as rings,
+// m = ρ0 r Δx² per radian. Masses, momenta and energies per radian add as
+// in plane strain; a particle's area is m/(ρ r), so a new ring's h is
+// (h/Δx)·sqrt(m/(ρ r)) where the plane-strain rule, sqrt(m/ρ), would give a
+// length of the order of sqrt(r) metres' worth and be clamped to a parent.
+TEST(AdaptivityConservation, AxisymmetricRingsAreSizedByTheirAreaAndConserveAxialMomentum) {
+  BuiltScenario sc = plate();
+  ParticleSet& ps = sc.particles;
+  const std::size_t n0 = ps.size();
+  const double dx = 1e-3, rho0 = 2785.0, lambda = 1.6;
+  for (std::size_t i = 0; i < n0; ++i) {
+    ASSERT_GT(ps.x0[i], 0.0);
+    ps.mass[i] = rho0 * ps.x0[i] * dx * dx;  // per radian
+    // Unequal parents (1.0 and 1.5 mm in alternate columns), so that the
+    // clamp to the parents' h does not decide a new particle's h.
+    ps.h[i] = (static_cast<int>(std::floor(ps.x0[i] / dx)) % 2 ? 1.0 : 1.5) * dx;
+    ps.x[i] = lambda * ps.x0[i]; ps.y[i] = lambda * ps.y0[i];
+    ps.vx[i] = 300.0 * ps.x[i] / 24e-3;
+    ps.vy[i] = -2000.0 + 500.0 * ps.y[i] / 12e-3;
+    ps.e[i] = 1e5;
+    ps.rho[i] = rho0 / (lambda * lambda * lambda);  // a spherical dilatation
+  }
+  const Totals before = totals(ps);
+  ParticleAdaptivity adapt;
+  adapt.apply(ps, sc.model, {}, Symmetry::Axisymmetric);
+  ASSERT_GT(adapt.generated_count(), 100u);
+  const Totals after = totals(ps);
+  EXPECT_NEAR(after.m, before.m, 1e-12 * before.m);
+  EXPECT_NEAR(after.py, before.py, 1e-12 * before.p_scale);  // the axial momentum
+  EXPECT_NEAR(after.E, before.E, 1e-12 * before.E);
+  // The layer's h/Δx from the initial rings' areas Δx²: the mean of 1.0 and 1.5.
+  const double ratio = 1.25;
+  std::size_t inside_clamp = 0;
+  for (std::size_t q = n0; q < ps.size(); ++q) {
+    const double area = ps.mass[q] / (ps.rho[q] * ps.x[q]);
+    const double h = ratio * std::sqrt(area);
+    if (h > 1.0 * dx + 1e-12 && h < 1.5 * dx - 1e-12) {
+      EXPECT_NEAR(ps.h[q], h, 1e-12 * h);
+      ++inside_clamp;
+    }
+  }
+  // Interior new rings have a third of a cell's mass: h ≈ 1.25 Δx λ / √3 ≈ 1.15 mm.
+  EXPECT_GT(inside_clamp, adapt.generated_count() / 2);
+  EXPECT_EQ(adapt.mesh().check(), "");
+}
+
 TEST(AdaptivityConservation, FracturedMaterialGetsNoNewParticles) {
   BuiltScenario sc = plate();
   ParticleSet& ps = sc.particles;
