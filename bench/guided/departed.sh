@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Case A with and without remove_departed, one after the other in the same
-# window (docs/studies.md "Departed debris in a series"): the same series
+# window (docs/wall_measurements.md "Departed debris"): the same series
 # (case_a.yaml, case_a_departed.yaml) into two databases, then per run its
-# value, outcome, Ê_max, Î_max, steps, end time and wall seconds, and each
+# value, outcome, Ê_max, steps, end time and wall seconds, and each
 # series' threshold and Ê_max,b. Resumable: run it again after a kill.
 #
 #   bench/guided/departed.sh WORK_DIR [WHIPPLE_BINARY] [RESOLUTION]
