@@ -2,8 +2,11 @@
 
 #include "study/input/units.h"
 
+#include <algorithm>
 #include <cmath>
 #include <unistd.h>
+#include <utility>
+#include <vector>
 
 namespace whipple::study {
 
@@ -39,11 +42,46 @@ std::string ProgressObserver::report(double time, double end_time, long steps, d
   return text;
 }
 
+std::string ProgressObserver::phase_text(const solver::SimulationTimings& a, const solver::SimulationTimings& b,
+                                         double wall, double pairs_per_particle) {
+  std::vector<std::pair<double, const char*>> phases = {
+      {b.pairs - a.pairs, "pairs"},         {b.grid - a.grid, "grid"},
+      {b.eos - a.eos, "eos"},               {b.stress - a.stress, "stress"},
+      {b.strength - a.strength, "strength"}, {b.integrate - a.integrate, "integrate"},
+      {b.adapt - a.adapt, "adapt"},         {b.observers - a.observers, "observers"}};
+  double timed = 0;
+  for (const auto& p : phases) timed += p.first;
+  const double total = std::max(wall, timed);
+  if (!(total > 0)) return {};
+  phases.push_back({total - timed, "other"});
+  std::stable_sort(phases.begin(), phases.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+  std::string text = ", since last:";
+  bool first = true;
+  for (const auto& [seconds, name] : phases) {
+    const double percent = 100 * seconds / total;
+    if (percent < 1) continue;
+    char buf[48];
+    std::snprintf(buf, sizeof buf, "%s %s %.0f%%", first ? "" : ",", name, percent);
+    text += buf;
+    first = false;
+  }
+  if (pairs_per_particle > 0) {
+    char buf[48];
+    std::snprintf(buf, sizeof buf, ", %.1f pairs/particle", pairs_per_particle);
+    text += buf;
+  }
+  return text;
+}
+
 ProgressObserver::ProgressObserver(std::FILE* out, Mode mode, double min_interval_seconds)
     : out_(out), mode_(mode), min_interval_(min_interval_seconds) {}
 
 void ProgressObserver::on_start(const solver::Simulation& sim) {
   start_ = last_print_ = std::chrono::steady_clock::now();
+  timings_at_last_line_ = sim.timings();
+  wall_at_last_line_ = 0;
+  pairs_at_last_line_ = sim.pair_interactions();
+  evaluations_at_last_line_ = sim.particle_evaluations();
   next_tenth_ = 1;
   time0_ = 0;
   steps0_ = 0;
@@ -68,7 +106,15 @@ void ProgressObserver::print(const solver::Simulation& sim, bool force) {
     std::fprintf(out_, "\r%s\x1b[K", (report(sim.time(), end, sim.step_count(), wall, time0_, steps0_) + step_text(sim)).c_str());
     line_open_ = true;
   } else {
-    std::fprintf(out_, "%s\n", (report(sim.time(), end, sim.step_count(), wall, time0_, steps0_) + step_text(sim)).c_str());
+    const std::uint64_t evaluations = sim.particle_evaluations() - evaluations_at_last_line_;
+    const double pairs_per_particle =
+        evaluations > 0 ? static_cast<double>(sim.pair_interactions() - pairs_at_last_line_) / evaluations : 0.0;
+    std::fprintf(out_, "%s%s\n", (report(sim.time(), end, sim.step_count(), wall, time0_, steps0_) + step_text(sim)).c_str(),
+                 phase_text(timings_at_last_line_, sim.timings(), wall - wall_at_last_line_, pairs_per_particle).c_str());
+    timings_at_last_line_ = sim.timings();
+    wall_at_last_line_ = wall;
+    pairs_at_last_line_ = sim.pair_interactions();
+    evaluations_at_last_line_ = sim.particle_evaluations();
   }
   std::fflush(out_);
   last_print_ = now;

@@ -3,8 +3,11 @@
 // (\r) at most a few times per second, with simulated time / end time, steps
 // per second and the estimated time left. Elsewhere (a log file, a pipe):
 // one line per tenth of the run and one a minute between them. Each line
-// ends with the last time step.
+// ends with the last time step; a log line also says where the solver's time
+// went since the line before (the phases of SimulationTimings, in percent),
+// so a run that slows down shows which phase grew.
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <string>
 
@@ -29,6 +32,13 @@ class ProgressObserver : public solver::StepObserver {
   // rate and ETA from the state (time0, steps0) where this process began.
   static std::string report(double time, double end_time, long steps, double wall_seconds,
                             double time0 = 0, long steps0 = 0);
+  // ", since last: pairs 61%, adapt 20%, ..., 14.2 pairs/particle" for the
+  // phases' growth from `before` to `now` as shares of the wall time between
+  // them (what no phase times, such as the reorder and removals, is "other"),
+  // largest first, shares under 1 % left out; then the pair interactions per
+  // particle evaluation over the same stretch.
+  static std::string phase_text(const solver::SimulationTimings& before, const solver::SimulationTimings& now,
+                                double wall_seconds, double pairs_per_particle);
 
  private:
   void print(const solver::Simulation& sim, bool force);
@@ -41,6 +51,9 @@ class ProgressObserver : public solver::StepObserver {
   double time0_ = 0;
   long steps0_ = 0;
   bool line_open_ = false;
+  solver::SimulationTimings timings_at_last_line_;
+  double wall_at_last_line_ = 0;
+  std::uint64_t pairs_at_last_line_ = 0, evaluations_at_last_line_ = 0;
 };
 
 // True when stderr is a terminal.
