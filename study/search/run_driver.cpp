@@ -3,6 +3,7 @@
 #include <signal.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -21,7 +22,17 @@ namespace fs = std::filesystem;
 std::string self_binary() {
   std::error_code ec;
   const auto p = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string("whipple") : p.string();
+  if (ec) return "whipple";
+  // Rebuilt or upgraded while a study runs: the kernel then names this
+  // process's image "<path> (deleted)"; the runs still to start use the file
+  // now at <path>.
+  std::string path = p.string();
+  const std::string deleted = " (deleted)";
+  if (path.size() > deleted.size() && path.compare(path.size() - deleted.size(), deleted.size(), deleted) == 0) {
+    const std::string now = path.substr(0, path.size() - deleted.size());
+    if (fs::exists(now, ec)) path = now;
+  }
+  return path;
 }
 
 namespace {
@@ -57,15 +68,18 @@ struct InFlight {
 };
 
 // A run's directory, named by its series, its preset (for a check run) and
-// its value, so that it can be made before the run's row exists and read
-// without the database.
+// its value in SI, so that it can be made before the run's row exists and
+// read without the database. The value is written in the shortest form that
+// reads back to the same double ("scale-0.1", not "scale-0.10000000000000001");
+// a run that already has a row keeps the directory recorded in it.
 std::string run_dir_for(const std::string& root, const DriveItem& it, double value) {
   char b[96];
   std::snprintf(b, sizeof b, "/series-%04lld", static_cast<long long>(it.rec.id));
   std::string dir = root + b;
   if (!it.check_resolution.empty()) dir += "/check-" + it.check_resolution;
-  std::snprintf(b, sizeof b, "/%s-%.17g", it.rec.variable.c_str(), value);
-  return dir + b;
+  char v[64];
+  const auto end = std::to_chars(v, v + sizeof v, value).ptr;
+  return dir + "/" + it.rec.variable + "-" + std::string(v, end);
 }
 
 std::string value_text(const db::SeriesRecord& rec, double value) {

@@ -132,6 +132,26 @@ TEST(StudyRun, FindsTheSyntheticThresholdsOfCasesABC) {
   EXPECT_EQ(str(d.rows[2][2]), "");  // no wall, no outcome
   EXPECT_DOUBLE_EQ(num(d.rows[0][1]), num(d.rows[2][1]));
   EXPECT_DOUBLE_EQ(num(d.rows[2][1]), FakeLaw::e_max(3000, 0.011, 1.4e-3));
+  // Run directories are named <variable>-<value in SI>, the value in the
+  // shortest text that reads back to the stored double (never longer than
+  // 17 significant digits): the velocity bracket's ends are velocity-2000 and
+  // velocity-4000.
+  const auto dirs = st.query("SELECT r.run_dir, r.value, s.variable FROM runs r JOIN series s ON s.id = r.series_id "
+                             "WHERE s.kind = 'threshold'");
+  ASSERT_FALSE(dirs.rows.empty());
+  std::set<std::string> names;
+  for (const auto& row : dirs.rows) {
+    const std::string name = fs::path(str(row[0])).filename().string();
+    const std::string prefix = str(row[2]) + "-";
+    ASSERT_EQ(name.rfind(prefix, 0), 0u) << name;
+    const std::string text = name.substr(prefix.size());
+    EXPECT_EQ(std::stod(text), num(row[1])) << name;  // reads back exactly
+    char longest[40];
+    std::snprintf(longest, sizeof longest, "%.17g", num(row[1]));
+    EXPECT_LE(text.size(), std::string(longest).size()) << name;
+    names.insert(name);
+  }
+  EXPECT_TRUE(names.count("velocity-2000") && names.count("velocity-4000"));
   // Every run carries its provenance.
   const auto p = st.query("SELECT count(*) FROM runs WHERE state = 'completed' AND (host = '' OR spec_hash = '' "
                           "OR started_at = '' OR ended_at = '' OR result_path = '' OR wall_seconds IS NULL "
