@@ -108,7 +108,22 @@ class ParticleAdapter {
 struct SimulationTimings {
   double grid = 0, eos = 0, pairs = 0, stress = 0, integrate = 0, strength = 0, adapt = 0,
          observers = 0;
-  double total() const { return grid + eos + pairs + stress + integrate + strength + adapt + observers; }
+  // The phases by name, in result.json's order: the one list that total(),
+  // result.json and the progress line read.
+  struct Phase {
+    const char* name;
+    double SimulationTimings::*seconds;
+  };
+  static constexpr Phase kPhases[] = {
+      {"grid", &SimulationTimings::grid},           {"eos", &SimulationTimings::eos},
+      {"pairs", &SimulationTimings::pairs},         {"stress", &SimulationTimings::stress},
+      {"integrate", &SimulationTimings::integrate}, {"strength", &SimulationTimings::strength},
+      {"adapt", &SimulationTimings::adapt},         {"observers", &SimulationTimings::observers}};
+  double total() const {
+    double sum = 0;
+    for (const Phase& p : kPhases) sum += this->*p.seconds;
+    return sum;
+  }
 };
 
 class Simulation {

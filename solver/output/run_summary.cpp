@@ -151,14 +151,7 @@ void write_run_summary(std::ostream& out, const Simulation& sim, const RunRecord
   w.field("particle_updates", recorder.particle_steps());
   w.key("seconds");
   w.begin_object();
-  w.field("grid", t.grid);
-  w.field("eos", t.eos);
-  w.field("pairs", t.pairs);
-  w.field("stress", t.stress);
-  w.field("integrate", t.integrate);
-  w.field("strength", t.strength);
-  w.field("adapt", t.adapt);
-  w.field("observers", t.observers);
+  for (const auto& phase : SimulationTimings::kPhases) w.field(phase.name, t.*phase.seconds);
   w.end_object();
   w.end_object();
 

@@ -44,13 +44,10 @@ std::string ProgressObserver::report(double time, double end_time, long steps, d
 
 std::string ProgressObserver::phase_text(const solver::SimulationTimings& a, const solver::SimulationTimings& b,
                                          double wall, double pairs_per_particle) {
-  std::vector<std::pair<double, const char*>> phases = {
-      {b.pairs - a.pairs, "pairs"},         {b.grid - a.grid, "grid"},
-      {b.eos - a.eos, "eos"},               {b.stress - a.stress, "stress"},
-      {b.strength - a.strength, "strength"}, {b.integrate - a.integrate, "integrate"},
-      {b.adapt - a.adapt, "adapt"},         {b.observers - a.observers, "observers"}};
-  double timed = 0;
-  for (const auto& p : phases) timed += p.first;
+  std::vector<std::pair<double, const char*>> phases;
+  for (const auto& phase : solver::SimulationTimings::kPhases)
+    phases.push_back({b.*phase.seconds - a.*phase.seconds, phase.name});
+  const double timed = b.total() - a.total();
   const double total = std::max(wall, timed);
   if (!(total > 0)) return {};
   phases.push_back({total - timed, "other"});
