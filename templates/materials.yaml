@@ -82,13 +82,13 @@ materials:
     description: Gr/Ep (carbon/epoxy) lamina, Table 2 of the paper
     specific_heat: 1.00 J/(g K)
     room_temperature: *room
-    eos:
+    eos: &gr_ep_eos
       type: mie_gruneisen
       rho0: 1.60 g/cm^3
       c0: 4.69 km/s
       xi: 1.57
       gamma: 0.87
-    strength:                              # one-parameter visco-plasticity, eqs. (12), (17)-(19)
+    strength: &gr_ep_strength              # one-parameter visco-plasticity, eqs. (12), (17)-(19)
       model: orthotropic
       E11: 139 GPa
       E22: 9.85 GPa
@@ -123,3 +123,29 @@ materials:
       S12: 0.465 GPa                       # in-plane shear
       S23: 0.465 GPa                       # shear in the 2-3 plane
       compressive_failure: true            # Xc, Yc fail the ply too (docs/materials.md)
+
+  # Gr/Ep lamina calibrated to the paper's Figure 4 verdicts: Table 2 with
+  # its six maximum-stress strengths scaled by 0.2125, every other property
+  # Table 2's (the same EOS and strength blocks). Found by
+  # templates/studies/calibrate_laminate.yaml at the default preset (Type 1,
+  # 16 mm, 0.11 g/cm, 1.4 mm shield; docs/materials.md "Strength scale"):
+  # the 3 km/s shot is perforated below a scale in (0.203125, 0.2125], the
+  # 4 km/s shot below one in (0.2125, 0.25]; at 0.2125 both verdicts were
+  # run: 3 km/s SP (not perforated), 4 km/s P. Labelled as calibrated
+  # wherever it appears; Table 2's `gr_ep` stays the default laminate.
+  gr_ep_calibrated:
+    description: Gr/Ep lamina calibrated to the paper's Figure 4, Table 2 with its strengths scaled by 0.2125
+    specific_heat: 1.00 J/(g K)
+    room_temperature: *room
+    eos: *gr_ep_eos
+    strength: *gr_ep_strength
+    failure:                               # maximum stress, Table 2's values, all six scaled
+      model: max_stress
+      Xt: 1.45 GPa
+      Xc: 1.45 GPa
+      Yt: 0.260 GPa
+      Yc: 1.03 GPa
+      S12: 0.465 GPa
+      S23: 0.465 GPa
+      compressive_failure: true
+      scale: 0.2125                        # calibrated (above)

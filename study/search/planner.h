@@ -81,15 +81,18 @@ std::optional<double> predicted_limit(const db::SeriesRecord& series, const Load
 void apply_progress(db::SeriesRecord& r, const SeriesProgress& p);
 
 // Estimated seconds of one run per resolution preset, on one core, for a
-// study's scenario kind. Paper kind, coarse: the measured Type 1, 16 mm
-// shots with the auto end (149-224 CPU s, docs/walls.md); default and fine
-// scaled from it by the debris-only runs' cost ratios (8.5x and 12x per
-// halving of the spacing). Whipple kind: the measured shots of the JSC
-// validation study (docs/whipple.md "Measured").
+// study's scenario kind. Paper kind, with the wall-decided end (near-limit
+// runs last to 300-450 µs, docs/wall_measurements.md "Where a near-limit
+// run's time goes"): default, the mean of the 11 default runs of the
+// laminate calibration (Type 1, 16 mm: 1557-3426 s, mean 2337 s,
+// docs/materials.md "Strength scale"); coarse, the middle of its coarse runs
+// (190-420 s); fine, 77 CPU s per simulated µs once the wall wakes
+// (docs/performance.md) over about 300 µs. Whipple kind: the measured shots
+// of the JSC validation study (docs/whipple.md "Measured").
 struct CostModel {
   std::string kind = "paper";  // the study's scenario kind; only `whipple` series have no wall type
   std::map<std::string, double> seconds_per_run = {
-      {"coarse", 180.0}, {"default", 1500.0}, {"fine", 18000.0}};
+      {"coarse", 300.0}, {"default", 2340.0}, {"fine", 24000.0}};
   std::map<std::string, int> measured_runs;  // how many stored runs each figure came from
 };
 CostModel default_cost_model(const std::string& scenario_kind);

@@ -1,11 +1,10 @@
 // The paper's Figure 4 (section 3.2): the Type 1 Gr/Ep rear wall, H_r = 16 mm,
 // behind a 1.4 mm shield, hit by 0.11 g/cm at 3 km/s is not perforated and at
 // 4 km/s is perforated. With Table 2's laminate the model gives what
-// docs/wall_measurements.md measured, NP at 4 km/s; the laminate whose
-// strengths are calibrated to the paper's two verdicts is being searched by
-// templates/studies/calibrate_laminate.yaml (docs/materials.md "Strength
-// scale"), and its two verdicts join this file with it. Long runs (10-40 min
-// each on 2 threads), not part of ctest:
+// docs/wall_measurements.md measured, NP at 4 km/s; `gr_ep_calibrated`, whose
+// strengths templates/studies/calibrate_laminate.yaml scaled to the paper's
+// two verdicts (docs/materials.md "Strength scale"), gives them. Long runs
+// (10-40 min each on 2 threads), not part of ctest:
 //   build/test_slow_paper_type1_test                       # all
 //   build/test_slow_paper_type1_test --gtest_filter='*Table2*'
 // Each run goes through `whipple simulate templates/paper/wall.yaml`, as the
@@ -89,6 +88,28 @@ TEST(PaperType1, Table2LaminateNotPerforatedAt4kms) {
   ASSERT_EQ(r.status, 0);
   EXPECT_EQ(r.outcome, "NP");
   EXPECT_NE(r.json.find("\"reason\": \"settled\""), std::string::npos) << "the verdict settled";
+}
+
+// The calibrated laminate at default gives the paper's Figure 4: not
+// perforated at 3 km/s, perforated at 4 km/s. These are the calibration's own
+// runs at scale 0.2125 (gr_ep_calibrated reproduces them bit for bit): at
+// 3 km/s SP, first seen at 148 µs, to the 448 µs hard limit with no hole; at
+// 4 km/s P, first seen at 140 µs, stopped at 207 µs. SP counts as safe, as in
+// the paper's two classes.
+TEST(PaperType1, CalibratedLaminateNotPerforatedAt3kms) {
+  const Result r = run_paper("calibrated_3kms_default", kType1 + " --set velocity=3km/s --set resolution=default "
+                                                                 "--set wall.laminate=gr_ep_calibrated");
+  ASSERT_EQ(r.status, 0);
+  EXPECT_NE(r.outcome, "P");
+  EXPECT_FALSE(r.outcome.empty());
+}
+
+TEST(PaperType1, CalibratedLaminatePerforatedAt4kms) {
+  const Result r = run_paper("calibrated_4kms_default", kType1 + " --set velocity=4km/s --set resolution=default "
+                                                                 "--set wall.laminate=gr_ep_calibrated");
+  ASSERT_EQ(r.status, 0);
+  EXPECT_EQ(r.outcome, "P");
+  EXPECT_NE(r.json.find("\"reason\": \"perforated\""), std::string::npos) << "stopped as perforated";
 }
 
 // Ê_max at 4 km/s from coarse to default to fine, debris only (no wall: the

@@ -13,6 +13,7 @@
 #include "support/material_point.h"
 #include "solver/physics/constitutive.h"
 #include "study/input/materials_io.h"
+#include <yaml-cpp/yaml.h>
 
 using namespace whipple::solver;
 using whipple::test_support::MaterialPoint;
@@ -396,4 +397,35 @@ TEST(CompositeData, TemplateGrEpIsTheVerifiedLamina) {
     EXPECT_NEAR(u, v, 1e-9 * std::abs(v));
   EXPECT_TRUE(a.compressive_failure);
   EXPECT_EQ(a.eos_split, CompositeParams::EosSplit::LinearBulk) << "Table 2's stiffness at small strain";
+}
+
+TEST(CompositeData, CalibratedLaminateIsTable2WithItsStrengthsScaled) {
+  // gr_ep_calibrated is what templates/studies/calibrate_laminate.yaml ran as
+  // `materials.gr_ep.failure.scale=0.2125` (3 km/s SP, 4 km/s P at default,
+  // docs/materials.md "Strength scale"): Table 2 in every property but the
+  // six maximum-stress strengths, which carry that scale. Anything else would
+  // make its verdicts different from the calibration's runs.
+  const auto lib = whipple::study::load_material_library(whipple::study::default_materials_path());
+  const int k2 = lib.find("gr_ep"), kc = lib.find("gr_ep_calibrated");
+  ASSERT_GE(k2, 0);
+  ASSERT_GE(kc, 0) << "templates/materials.yaml has no gr_ep_calibrated";
+  const Material &t = lib.materials[k2], &c = lib.materials[kc];
+  const CompositeParams &a = c.composite, &b = t.composite;
+  constexpr double kScale = 0.2125;
+  for (auto [u, v] : {std::pair{a.Xt, b.Xt}, {a.Xc, b.Xc}, {a.Yt, b.Yt}, {a.Yc, b.Yc}, {a.S12, b.S12}, {a.S23, b.S23}})
+    EXPECT_NEAR(u, kScale * v, 1e-12 * v);
+  for (auto [u, v] : {std::pair{a.E11, b.E11}, {a.E22, b.E22}, {a.G12, b.G12}, {a.G23, b.G23}, {a.nu12, b.nu12},
+                      {a.nu23, b.nu23}, {a.a66, b.a66}, {a.master_A, b.master_A}, {a.master_N, b.master_N},
+                      {a.master_rate_M, b.master_rate_M}, {a.master_reference_rate, b.master_reference_rate},
+                      {c.eos.rho0, t.eos.rho0}, {c.eos.c0, t.eos.c0}, {c.eos.xi, t.eos.xi},
+                      {c.eos.gamma, t.eos.gamma}, {c.specific_heat, t.specific_heat},
+                      {c.jc.room_temperature, t.jc.room_temperature}})
+    EXPECT_EQ(u, v);
+  EXPECT_EQ(c.strength, t.strength);
+  EXPECT_EQ(a.compressive_failure, b.compressive_failure);
+  EXPECT_EQ(a.eos_split, b.eos_split);
+  const YAML::Node file = YAML::LoadFile(whipple::study::default_materials_path());
+  EXPECT_NE(file["materials"]["gr_ep_calibrated"]["description"].as<std::string>().find("calibrated"),
+            std::string::npos)
+      << "labelled as calibrated";
 }
