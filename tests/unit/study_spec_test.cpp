@@ -92,6 +92,11 @@ TEST(StudySpec, Table3CaseATemplate) {
   EXPECT_DOUBLE_EQ(a.search.hi, 4000);
   EXPECT_EQ(a.search.failure_side, FailureSide::Above);
   EXPECT_FALSE(s.sp_is_failure);                  // SP does not count by default (docs/studies.md)
+  // The calibrated laminate (templates/materials.yaml), fixed by `set` and
+  // named in the series key: a wall's material labels its series.
+  ASSERT_EQ(a.extra_set.size(), 1u);
+  EXPECT_EQ(a.extra_set[0], (std::pair<std::string, std::string>{"wall.laminate", "gr_ep_calibrated"}));
+  EXPECT_EQ(a.key, "case-a[wall=1 Hr=16mm m=0.11g/cm Hd=1.4mm search velocity wall.laminate=gr_ep_calibrated]");
 }
 
 TEST(StudySpec, Table3CasesBAndCTemplates) {
@@ -113,18 +118,21 @@ TEST(StudySpec, Table3CasesBAndCTemplates) {
 TEST(StudySpec, Figure7TemplateExpandsFiveWallTypesTimesThicknesses) {
   Tree t;
   const StudySpec s = t.parse_template("figure7.yaml");
-  ASSERT_EQ(s.series.size(), 25u);  // 5 wall types × 5 thicknesses
+  ASSERT_EQ(s.series.size(), 15u);  // 5 wall types × 3 thicknesses
   std::set<std::string> types, keys;
   for (const auto& x : s.series) {
     types.insert(x.wall_type);
     keys.insert(x.key);
+    // Every series names the calibrated laminate (templates/materials.yaml).
+    EXPECT_NE(x.key.find("wall.laminate=gr_ep_calibrated"), std::string::npos) << x.key;
   }
   EXPECT_EQ(types, (std::set<std::string>{"1", "2-A", "2-B", "3-A", "3-B"}));
-  EXPECT_EQ(keys.size(), 25u);
-  // Last axis fastest: the first five are Type 1 at 8..24 mm.
+  EXPECT_EQ(keys.size(), 15u);
+  EXPECT_EQ(s.resolution, "coarse");
+  // Last axis fastest: the first three are Type 1 at 8, 16, 24 mm.
   EXPECT_DOUBLE_EQ(*s.series[0].wall_thickness, 8e-3);
-  EXPECT_DOUBLE_EQ(*s.series[4].wall_thickness, 24e-3);
-  EXPECT_EQ(s.series[5].wall_type, "2-A");
+  EXPECT_DOUBLE_EQ(*s.series[2].wall_thickness, 24e-3);
+  EXPECT_EQ(s.series[3].wall_type, "2-A");
 }
 
 TEST(StudySpec, DebrisOnlyComparisonTemplate) {
