@@ -217,6 +217,12 @@ solver::WallLayup load_layup(const std::string& path, const MaterialLibrary& lib
   return layup;
 }
 
+bool names_a_wall_role(const std::string& key) {
+  for (const auto& [role, node] : LayupRoles{}.materials)
+    if (key == "wall." + role) return true;
+  return false;
+}
+
 namespace {
 
 // The blocks of a paper case, each read by its own function: the wall (type,

@@ -80,6 +80,10 @@ struct LayupRoles {
   }
 };
 
+// True for the `--set` key that names a layup role's material, `wall.ROLE`
+// (`wall.laminate`, `wall.plate`): a wall's materials are part of the wall.
+bool names_a_wall_role(const std::string& key);
+
 // Reads a layup file. Materials are looked up in `library` and appended to
 // `materials` (once each; `used[i]` is library material i's index there or
 // -1). Throws InputError at the offending node of the layup file.

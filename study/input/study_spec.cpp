@@ -537,16 +537,16 @@ void expand_series(const Ctx& c, const SeriesSpec& proto, const std::vector<std:
       s.wall_type = wall;
       std::size_t set_rest = i % set_combos;
       // A `set` axis names its value in the series key, and so does a fixed
-      // material of the wall (`wall.laminate: gr_ep_calibrated`): the
-      // wall's materials are part of what the wall is, like its type, so
-      // status, query and the reports label every such series with them.
+      // material of a wall role (`wall.laminate: gr_ep_calibrated`): like
+      // its type, it is part of the wall, so status, query and the reports
+      // label every such series with it.
       std::string set_tags;
       s.extra_set.assign(set.size(), {});
       for (std::size_t a = set.size(); a-- > 0;) {
         const auto& [k, values] = set[a];
         s.extra_set[a] = {k, values[set_rest % values.size()]};
         set_rest /= values.size();
-        if (values.size() > 1 || k == "wall.laminate" || k == "wall.plate")
+        if (values.size() > 1 || names_a_wall_role(k))
           set_tags = " " + k + "=" + s.extra_set[a].second + set_tags;
       }
       std::size_t rest = i / set_combos;

@@ -2,11 +2,8 @@
 # searched for the ballistic limit at m' = 0.11 g/cm and H_d = 1.4 mm. The
 # paper: not perforated at 3 km/s, perforated at 4 km/s (Figure 4), so the
 # first bracket is its 2.0-4.0 km/s range; widening may go to 1-8 km/s.
-# The calibrated laminate (`gr_ep_calibrated`, templates/materials.yaml:
-# Table 2 with its strengths scaled by 0.2125 so that the default preset
-# gives the paper's Figure 4, NP at 3 km/s and P at 4 km/s); with Table 2's
-# own laminate the 16 mm wall has no limit in Table 3's ranges
-# (docs/paper.md). Every series key and report names it.
+# On the calibrated laminate, `gr_ep_calibrated` (docs/materials.md "Strength
+# scale"): with Table 2's own the 16 mm wall has no limit in Table 3's ranges.
 study:
   name: table3-case-a
   description: Table 3 Case A, V = 2.0-4.0 km/s on Type 1, 16 mm, calibrated laminate

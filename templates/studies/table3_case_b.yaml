@@ -1,11 +1,8 @@
 # Table 3, Case B: Type 1, H_r = 16 mm, V = 4 km/s, H_d = 1.4 mm; the
 # projectile mass per length is searched over the paper's 0.028-0.11 g/cm
 # (the square projectile keeps its shape: side sqrt(m'/rho0)).
-# The calibrated laminate (`gr_ep_calibrated`, templates/materials.yaml:
-# Table 2 with its strengths scaled by 0.2125 so that the default preset
-# gives the paper's Figure 4, NP at 3 km/s and P at 4 km/s); with Table 2's
-# own laminate the 16 mm wall has no limit in Table 3's ranges
-# (docs/paper.md). Every series key and report names it.
+# On the calibrated laminate, `gr_ep_calibrated` (docs/materials.md "Strength
+# scale"): with Table 2's own the 16 mm wall has no limit in Table 3's ranges.
 study:
   name: table3-case-b
   description: Table 3 Case B, m' = 0.028-0.11 g/cm on Type 1, 16 mm, calibrated laminate

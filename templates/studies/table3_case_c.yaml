@@ -1,11 +1,8 @@
 # Table 3, Case C: Type 1, H_r = 16 mm, V = 4 km/s, m' = 0.11 g/cm; the debris
 # shield thickness is searched over the paper's 1.4-4.0 mm. A thicker shield
 # protects better, so failure lies below the threshold.
-# The calibrated laminate (`gr_ep_calibrated`, templates/materials.yaml:
-# Table 2 with its strengths scaled by 0.2125 so that the default preset
-# gives the paper's Figure 4, NP at 3 km/s and P at 4 km/s); with Table 2's
-# own laminate the 16 mm wall has no limit in Table 3's ranges
-# (docs/paper.md). Every series key and report names it.
+# On the calibrated laminate, `gr_ep_calibrated` (docs/materials.md "Strength
+# scale"): with Table 2's own the 16 mm wall has no limit in Table 3's ranges.
 study:
   name: table3-case-c
   description: Table 3 Case C, H_d = 1.4-4.0 mm on Type 1, 16 mm, calibrated laminate
