@@ -88,7 +88,8 @@ solver::checkpoint::CheckpointHeader header_for(const LoadedScenario& scenario, 
 // The run directory: with --resume, the run restored from its checkpoint
 // (whole, and of this very scenario); else created and cleared of an earlier
 // run. Returns 0, or the exit status 2 after saying why.
-int open_run_directory(const fs::path& out, solver::Simulation& sim, const solver::checkpoint::CheckpointHeader& header,
+int open_run_directory(const fs::path& out, solver::Simulation& sim, const LoadedScenario& scenario,
+                       const solver::checkpoint::CheckpointHeader& header,
                        solver::checkpoint::Checkpointer* checkpointer, bool resume, std::FILE* err) {
   namespace ck = solver::checkpoint;
   std::error_code ec;
@@ -97,10 +98,10 @@ int open_run_directory(const fs::path& out, solver::Simulation& sim, const solve
     try {
       const std::string bytes = ck::read_file(file);
       const ck::CheckpointHeader stored = ck::restore_run(bytes, sim);
-      if (stored.fingerprint != header.fingerprint)
+      if (!fingerprint_matches(stored.fingerprint, scenario))
         throw ck::CheckpointError(
-            "it was written for another scenario (the scenario file, a material file or the --set "
-            "options have changed since; its scenario: " + stored.scenario_file + ")");
+            "it was written for another scenario (the scenario file, a material the run uses or the "
+            "--set options have changed since; its scenario: " + stored.scenario_file + ")");
       if (stored.threads != header.threads)
         std::fprintf(err,
                      "whipple: note: the checkpoint was written with %d threads, this run has %d: "
@@ -206,7 +207,8 @@ int simulate_loaded(const LoadedScenario& scenario, const fs::path& out, const R
   }
 
   // --- resume: the checkpoint must be whole and of this very scenario ---
-  if (const int bad = open_run_directory(out, *sim, header, checkpointer.get(), options.resume, err)) return bad;
+  if (const int bad = open_run_directory(out, *sim, scenario, header, checkpointer.get(), options.resume, err))
+    return bad;
   if (checkpointer) ck::install_signal_handlers();
 
   InputRecord input(scenario, options.overrides, threads_in_use());
@@ -322,7 +324,7 @@ void register_simulate(CLI::App& app) {
       ->type_name("DURATION");
   cmd->add_option("--resume", options->resume,
                   "Continue the run in DIR from its checkpoint (same scenario, options and "
-                  "checkpoint interval; the scenario files must be unchanged)")
+                  "checkpoint interval; the scenario files and the materials the run uses must be unchanged)")
       ->type_name("DIR");
   cmd->add_option("--set", options->overrides,
                   "Override one value of the scenario before it is checked: a dotted path into its "

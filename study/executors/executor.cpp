@@ -1,6 +1,7 @@
 #include "study/executors/executor.h"
 
 #include "solver/checkpoint/run_checkpoint.h"
+#include "study/input/scenario_io.h"
 
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
@@ -156,15 +157,31 @@ bool resumable_checkpoint(const RunRequest& r, std::string* why) {
   const fs::path file = fs::path(r.run_dir) / ck::kFileName;
   std::error_code ec;
   if (!fs::exists(file, ec)) return false;
+  std::string stored;
   try {
     (void)ck::Archive::for_loading(ck::read_file(file));  // every section whole, every checksum right
-    (void)ck::read_header(file);                           // and of this format version
-    return true;
+    stored = ck::read_header(file).fingerprint;           // and of this format version
   } catch (const ck::CheckpointError& e) {
     if (why) *why = e.what();
     fs::remove(file, ec);
     return false;
   }
+  // And of this run's scenario as it is now: a checkpoint that `simulate`
+  // would refuse (a material the run uses was edited since) is removed here,
+  // so the run starts again from t = 0 within the same attempt instead of
+  // spending one on the refusal.
+  std::string changed;
+  try {
+    if (!fingerprint_matches(stored, load_scenario(r.scenario, r.overrides)))
+      changed = "it was written for another scenario (the scenario file, a material the run uses or its "
+                "options have changed since)";
+  } catch (const std::exception& e) {
+    changed = std::string("its scenario does not load: ") + e.what();
+  }
+  if (changed.empty()) return true;
+  if (why) *why = changed;
+  fs::remove(file, ec);
+  return false;
 }
 
 // --- the synthetic law of the testing executor --------------------------------

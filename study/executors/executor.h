@@ -32,8 +32,9 @@ struct RunRequest {
 std::vector<std::string> simulate_argv(const std::string& binary, const RunRequest& r, bool resume);
 
 // Whether r's directory holds a checkpoint the run can continue from (whole,
-// every checksum right). A damaged one is removed, and `why` then says what
-// was wrong with it (the run starts again from t = 0).
+// every checksum right, and written for r's scenario as it is now: its file,
+// the materials it uses and its options). Any other is removed, and `why`
+// then says what was wrong with it (the run starts again from t = 0).
 bool resumable_checkpoint(const RunRequest& r, std::string* why);
 
 struct RunCompletion {

@@ -206,7 +206,16 @@ MaterialLibrary load_material_library(const std::string& path, const std::vector
   MapReader top(doc, doc.root(), "the materials file");
   const YAML::Node materials = top.require("materials");
   top.finish();
-  return read_material_library(doc, materials);
+  MaterialLibrary lib = read_material_library(doc, materials);
+  // Each definition as its own part of the file (with the overrides in it),
+  // so a run's fingerprint covers the materials it uses and no others.
+  if (InputFileRecord* record = InputFileRecord::current())
+    for (const auto& kv : materials) {
+      YAML::Emitter text;
+      text << kv.second;
+      record->add_part(path, kv.first.as<std::string>(), text.c_str());
+    }
+  return lib;
 }
 
 MaterialLibrary read_scenario_materials(const YamlDocument& doc, MapReader& r) {

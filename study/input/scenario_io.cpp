@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <map>
 #include <numbers>
+#include <set>
 
 #include "study/input/materials_io.h"
 #include "study/input/paper_io.h"
@@ -409,15 +410,40 @@ LoadedScenario load_scenario(const std::string& path, const std::vector<std::str
   YamlDocument doc = YamlDocument::load_file(path);
   LoadedScenario out = read_scenario_document(doc, overrides);
   out.input_files = record.files();
+  out.input_parts = record.parts();
   out.overrides = overrides;
   return out;
 }
 
-std::string scenario_fingerprint(const LoadedScenario& scenario) {
+namespace {
+// The fingerprint of every input file whole (checkpoints before per-material
+// parts).
+std::string whole_files_fingerprint(const LoadedScenario& scenario) {
   std::string text;
   for (const auto& [path, digest] : scenario.input_files) text += "file " + digest + "\n";
   for (const auto& o : scenario.overrides) text += "set " + o + "\n";
   return sha256_hex(text);
+}
+}  // namespace
+
+std::string scenario_fingerprint(const LoadedScenario& scenario) {
+  std::set<std::string> used;
+  for (const auto& m : scenario.spec.materials) used.insert(m.name);
+  std::set<std::string> in_parts;
+  for (const auto& p : scenario.input_parts) in_parts.insert(p.file);
+  std::string text;
+  for (const auto& [path, digest] : scenario.input_files)
+    if (!in_parts.count(path)) text += "file " + digest + "\n";
+  // Materials in the order the files define them (stable under the order
+  // in which the scenario happens to use them).
+  for (const auto& p : scenario.input_parts)
+    if (used.count(p.name)) text += "material " + p.name + " " + p.digest + "\n";
+  for (const auto& o : scenario.overrides) text += "set " + o + "\n";
+  return sha256_hex(text);
+}
+
+bool fingerprint_matches(const std::string& stored, const LoadedScenario& scenario) {
+  return stored == scenario_fingerprint(scenario) || stored == whole_files_fingerprint(scenario);
 }
 
 solver::BuiltScenario build_loaded_scenario(const LoadedScenario& scenario) {

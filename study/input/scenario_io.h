@@ -45,6 +45,7 @@ struct LoadedScenario {
   // The files read to make it (the scenario, material files) with the
   // SHA-256 of each, and the --set options applied.
   std::vector<std::pair<std::string, std::string>> input_files;
+  std::vector<InputFileRecord::Part> input_parts;  // the materials of material files, each with its SHA-256
   std::vector<std::string> overrides;
 
   // Where things are defined, to report errors found later (by the solver's
@@ -63,9 +64,16 @@ LoadedScenario read_scenario_document(YamlDocument& doc, const std::vector<std::
 // mapped to the position of the body or layer they name. Throws InputError.
 solver::BuiltScenario build_loaded_scenario(const LoadedScenario& scenario);
 
-// SHA-256 over the contents of the input files and the overrides: equal for
-// two loads that build the same run, whatever the files' paths.
+// SHA-256 over what the run is made of: the contents of its input files
+// (of a materials file, only the definitions of the materials the run uses)
+// and the overrides. Equal for two loads that build the same run, whatever
+// the files' paths and whatever else a materials file defines.
 std::string scenario_fingerprint(const LoadedScenario& scenario);
+// Whether a checkpoint's stored fingerprint is this scenario's. Also accepts
+// the fingerprint of checkpoints written before the materials were
+// fingerprinted one by one (it covered every materials file whole, so it
+// matches only when nothing at all has changed).
+bool fingerprint_matches(const std::string& stored, const LoadedScenario& scenario);
 
 // --- extension points -----------------------------------------------------------
 // A scenario kind: reads its (overridden) mapping `main` of `doc`.

@@ -99,6 +99,13 @@ void InputFileRecord::add(const std::string& path, const std::string& text) {
   if (outer_) outer_->add(path, text);
 }
 
+void InputFileRecord::add_part(const std::string& path, const std::string& name, const std::string& text) {
+  parts_.push_back({path, name, sha256_hex(text)});
+  if (outer_) outer_->add_part(path, name, text);
+}
+
+InputFileRecord* InputFileRecord::current() { return g_open_record; }
+
 // --- YamlDocument -------------------------------------------------------------
 
 YamlDocument YamlDocument::load_file(const std::string& path) {

@@ -42,8 +42,20 @@ class InputFileRecord {
   const std::vector<std::pair<std::string, std::string>>& files() const { return files_; }
   void add(const std::string& path, const std::string& text);
 
+  // A named part of a file read above (a material of a materials file), with
+  // the SHA-256 of its own text: a run that uses only some parts of a file is
+  // made of those parts, not of the whole file (scenario_fingerprint).
+  struct Part {
+    std::string file, name, digest;
+  };
+  const std::vector<Part>& parts() const { return parts_; }
+  void add_part(const std::string& path, const std::string& name, const std::string& text);
+  // The record open on this thread, or nullptr.
+  static InputFileRecord* current();
+
  private:
   std::vector<std::pair<std::string, std::string>> files_;
+  std::vector<Part> parts_;
   InputFileRecord* outer_;
 };
 

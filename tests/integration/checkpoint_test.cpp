@@ -300,6 +300,10 @@ TEST_F(Checkpoint, TheStudyResumesAWholeCheckpointAndRerunsADamagedOneFromTheSta
   const fs::path run = stopped_run(scratch_->dir, "orchestrated");
   whipple::study::RunRequest r;
   r.run_dir = run.string();
+  r.scenario = kScenario.string();
+  const std::vector<std::string> shot = shot_options();
+  for (std::size_t i = 0; i + 1 < shot.size(); ++i)
+    if (shot[i] == "--set") r.overrides.push_back(shot[i + 1]);
   std::string why;
   EXPECT_TRUE(whipple::study::resumable_checkpoint(r, &why)) << why;
   EXPECT_TRUE(why.empty());
@@ -308,6 +312,18 @@ TEST_F(Checkpoint, TheStudyResumesAWholeCheckpointAndRerunsADamagedOneFromTheSta
             (std::vector<std::string>{"whipple", "simulate", "--resume", run.string()}));
 
   std::string bytes = slurp(run / "checkpoint.bin");
+  // A run whose scenario has changed since (here: one more option) would
+  // have its checkpoint refused by `simulate`: it is removed before the
+  // start, so the run goes on from t = 0 without a refused attempt.
+  {
+    whipple::study::RunRequest other = r;
+    other.overrides.push_back("velocity=3km/s");
+    EXPECT_FALSE(whipple::study::resumable_checkpoint(other, &why));
+    EXPECT_NE(why.find("another scenario"), std::string::npos) << why;
+    EXPECT_FALSE(fs::exists(run / "checkpoint.bin"));
+    std::ofstream(run / "checkpoint.bin", std::ios::binary | std::ios::trunc) << bytes;
+    EXPECT_TRUE(whipple::study::resumable_checkpoint(r, &why)) << why;
+  }
   bytes[bytes.size() / 2] ^= 0x40;
   std::ofstream(run / "checkpoint.bin", std::ios::binary | std::ios::trunc) << bytes;
   EXPECT_FALSE(whipple::study::resumable_checkpoint(r, &why));

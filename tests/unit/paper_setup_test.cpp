@@ -21,6 +21,7 @@
 #include "solver/scenario.h"
 #include "study/input/paper_io.h"
 #include "study/input/scenario_io.h"
+#include "study/input/study_spec.h"
 #include "support/paper_materials.h"
 #include "support/files.h"
 
@@ -462,6 +463,62 @@ TEST(PaperInput, MaterialKeysAndLayupRolesReachTheWall) {
   } catch (const whipple::study::InputError& e) {
     EXPECT_NE(e.message().find("did you mean `gr_ep`"), std::string::npos) << e.what();
   }
+}
+
+// A checkpoint is of its run when the run is made of the same things: the
+// materials it uses, not every definition of the materials file. An edit to
+// a material the run does not use keeps the fingerprint (its checkpoints
+// resume); an edit to one it uses, directly or through a YAML alias, does not.
+TEST(PaperInput, TheFingerprintCoversTheMaterialsTheRunUsesAndNoOthers) {
+  whipple::test_support::ScratchDir scratch("fingerprint_parts");
+  const std::string original = whipple::test_support::slurp(kSource + "/templates/materials.yaml");
+  const std::string file = (scratch.dir / "materials.yaml").string();
+  auto write = [&](const std::string& text) { std::ofstream(file, std::ios::trunc) << text; };
+  auto edited = [&](const std::string& from, const std::string& to) {
+    const std::size_t at = original.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    EXPECT_EQ(original.find(from, at + 1), std::string::npos) << from << " is not unique";
+    std::string t = original;
+    return t.replace(at, from.size(), to);
+  };
+  auto load = [&](const std::string& laminate) {
+    return whipple::study::load_scenario(kWallYaml,
+                                         {"resolution=coarse", "materials=" + file, "wall.laminate=" + laminate});
+  };
+  using whipple::study::fingerprint_matches;
+  using whipple::study::scenario_fingerprint;
+
+  write(original);
+  const auto table2 = load("gr_ep"), calibrated = load("gr_ep_calibrated");
+  const std::string fp_table2 = scenario_fingerprint(table2), fp_calibrated = scenario_fingerprint(calibrated);
+  EXPECT_NE(fp_table2, fp_calibrated);
+  EXPECT_TRUE(fingerprint_matches(fp_table2, table2));
+  EXPECT_FALSE(fingerprint_matches(fp_calibrated, table2));
+  // A checkpoint written before materials were fingerprinted one by one
+  // carries the digest of each input file whole: accepted while nothing
+  // has changed.
+  std::string whole;
+  for (const auto& [path, digest] : table2.input_files) whole += "file " + digest + "\n";
+  for (const auto& o : table2.overrides) whole += "set " + o + "\n";
+  EXPECT_TRUE(fingerprint_matches(whipple::study::sha256_hex(whole), table2));
+
+  // The calibrated laminate's scale: only the calibrated run changes.
+  write(edited("scale: 0.2125 ", "scale: 0.3 "));
+  EXPECT_EQ(scenario_fingerprint(load("gr_ep")), fp_table2);
+  EXPECT_NE(scenario_fingerprint(load("gr_ep_calibrated")), fp_calibrated);
+  // ... while the whole-file fingerprint of before sees the edit.
+  EXPECT_FALSE(fingerprint_matches(whipple::study::sha256_hex(whole), load("gr_ep")));
+
+  // Table 2's sound speed: both change, the calibrated one through its
+  // alias `eos: *gr_ep_eos`.
+  write(edited("c0: 4.69 km/s", "c0: 4.70 km/s"));
+  EXPECT_NE(scenario_fingerprint(load("gr_ep")), fp_table2);
+  EXPECT_NE(scenario_fingerprint(load("gr_ep_calibrated")), fp_calibrated);
+
+  // A material neither run uses, and a comment: both keep their fingerprints.
+  write("# a note\n" + edited("Aluminium EOS of Table 1 without strength", "Table 1's EOS, no strength"));
+  EXPECT_EQ(scenario_fingerprint(load("gr_ep")), fp_table2);
+  EXPECT_EQ(scenario_fingerprint(load("gr_ep_calibrated")), fp_calibrated);
 }
 
 TEST(PaperInput, UnknownWallTypeNamesTheOptionAndTheKnownTypes) {
