@@ -130,7 +130,7 @@ materials:
   # templates/studies/calibrate_laminate.yaml at the default preset (Type 1,
   # 16 mm, 0.11 g/cm, 1.4 mm shield; docs/materials.md "Strength scale"):
   # the 3 km/s shot is perforated below a scale in (0.203125, 0.2125], the
-  # 4 km/s shot below one in (0.23125, 0.25]; at 0.2125 both verdicts were
+  # 4 km/s shot below one in (0.23125, 0.240625]; at 0.2125 both verdicts were
   # run: 3 km/s SP (not perforated), 4 km/s P. Labelled as calibrated
   # wherever it appears; Table 2's `gr_ep` stays the default laminate.
   gr_ep_calibrated:
