@@ -429,15 +429,23 @@ std::string whole_files_fingerprint(const LoadedScenario& scenario) {
 std::string scenario_fingerprint(const LoadedScenario& scenario) {
   std::set<std::string> used;
   for (const auto& m : scenario.spec.materials) used.insert(m.name);
-  std::set<std::string> in_parts;
-  for (const auto& p : scenario.input_parts) in_parts.insert(p.file);
+  std::set<std::string> in_parts, part_names;
+  for (const auto& p : scenario.input_parts) {
+    in_parts.insert(p.file);
+    part_names.insert(p.name);
+  }
+  // A material that no part names (none should be) makes every part count:
+  // the fingerprint may then see too much, never too little.
+  bool all_parts = false;
+  if (!in_parts.empty())
+    for (const auto& name : used) all_parts = all_parts || !part_names.count(name);
   std::string text;
   for (const auto& [path, digest] : scenario.input_files)
     if (!in_parts.count(path)) text += "file " + digest + "\n";
   // Materials in the order the files define them (stable under the order
   // in which the scenario happens to use them).
   for (const auto& p : scenario.input_parts)
-    if (used.count(p.name)) text += "material " + p.name + " " + p.digest + "\n";
+    if (all_parts || used.count(p.name)) text += "material " + p.name + " " + p.digest + "\n";
   for (const auto& o : scenario.overrides) text += "set " + o + "\n";
   return sha256_hex(text);
 }
