@@ -105,7 +105,7 @@ RunEnd completed_end(const char* outcome, double e_max) {
   return end;
 }
 
-void build_fixture(const fs::path& dir, const std::string& db) {
+void build_fixture(const fs::path& dir, const std::string& db, const std::string& variable = "velocity") {
   Store s = Store::open(db, OpenMode::ReadWrite);
   const StudyRecord st = fixture_study("fixture", "f00dfeed", "fixture.yaml");
   const std::int64_t study = s.create_study(st);
@@ -120,7 +120,7 @@ void build_fixture(const fs::path& dir, const std::string& db) {
     r.wall_thickness_m = fs_.wall_t;
     r.projectile_mass_kg_per_m = 0.011;
     r.shield_thickness_m = 1.4e-3;
-    r.variable = "velocity";
+    r.variable = variable;
     r.bracket_lo = r.bound_lo = 2000;
     r.bracket_hi = r.bound_hi = 6000;
     r.tolerance = 250;
@@ -271,6 +271,27 @@ TEST_F(Report, WritesEveryChartWithValidImagesDataRowsAndLinks) {
 // Two studies side by side (`--compare`): the series with the same key, one
 // with Table 2's laminate, one with another, point by point. Study B's wall
 // 1 2 mm series is perforated at 3.5 km/s where A's is not.
+// A searched scenario key such as materials.gr_ep.failure.scale is text from
+// the data: in the charts' titles and axis labels its underscores must stay
+// underscores, not turn the next letter into a subscript (gnuplot's enhanced
+// text, inside double quotes).
+TEST(ReportKeyedVariable, AKeyWithUnderscoresIsDrawnAsWritten) {
+  Scratch s;
+  const std::string db = (s.dir / "k.db").string();
+  build_fixture(s.dir, db, "materials.gr_ep.failure.scale");
+  const fs::path out = s.dir / "rep";
+  const Result r = cli(s.dir, {"report", "--db", db, "--out", out.string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* chart : {"emax_S1", "profile_S1"}) {
+    const std::string svg = slurp(out / (std::string(chart) + ".svg"));
+    // The series' words ("wall 1, 2 mm, coarse, ... searched") in one piece.
+    EXPECT_NE(svg.find("materials.gr_ep.failure.scale searched"), std::string::npos) << chart;
+  }
+  // The x axis of the Ê_max chart is the key itself.
+  const std::string svg = slurp(out / "emax_S1.svg");
+  EXPECT_NE(svg.find(">materials.gr_ep.failure.scale<"), std::string::npos);
+}
+
 TEST_F(Report, TwoStudiesSideBySideSeriesBySeries) {
   {
     Store st = Store::open(db, OpenMode::ReadWrite);
