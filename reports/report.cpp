@@ -586,8 +586,8 @@ std::optional<Chart> chart_cloud(const fs::path& dir, const db::RunRecord& run, 
   int max_material = 0;
   double ylo = std::numeric_limits<double>::max(), yhi = -ylo;  // of the drawn particles, shared by the panels
   Chart c{"cloud_run" + std::to_string(run.id),
-          "Debris cloud, run " + std::to_string(run.id) + " (" + what + ", " + num(run.value * a.scale, "%.4g") + " " +
-              a.unit + ")",
+          "Debris cloud, run " + std::to_string(run.id) + " (" + what + ", " + num(run.value * a.scale, "%.4g") +
+              (*a.unit ? std::string(" ") + a.unit : std::string()) + ")",
           "Particles coloured by material at " + std::to_string(frames.size()) + " stored times of run " +
               std::to_string(run.id) + " (" + what + "), from its VTK frames.",
           1100, 900};
