@@ -615,6 +615,14 @@ std::optional<Chart> chart_cloud(const fs::path& dir, const db::RunRecord& run, 
   for (int m = 0; m <= max_material; ++m) b << "set linetype " << m + 1 << " lc rgb '" << colours[m % 6] << "'\n";
   if (ylo > yhi) ylo = yhi = 0;
   const double ypad = 0.03 * std::max(yhi - ylo, 1e-3);
+  // The page only as tall as the panels need: each keeps the scene's aspect
+  // (size ratio -1), so a wide, flat scene left most of a fixed page empty.
+  {
+    const int cols = frames.size() > 1 ? 2 : 1, rows = frames.size() > 2 ? 2 : 1;
+    const double aspect = (yhi - ylo + 2 * ypad) / (2 * half);
+    const double panel_width = 0.8 * c.width / cols;  // px, inside the tic labels
+    c.height = std::clamp(static_cast<int>(120 + rows * (panel_width * aspect + 100)), 400, 1600);
+  }
   b << "set xrange [" << num(-half * 1e3, "%.4g") << ":" << num(half * 1e3, "%.4g") << "]\n"
     << "set yrange [" << num((ylo - ypad) * 1e3, "%.4g") << ":" << num((yhi + ypad) * 1e3, "%.4g") << "]\n"
     << "set multiplot layout " << (frames.size() > 2 ? 2 : 1) << "," << (frames.size() > 1 ? 2 : 1)
