@@ -146,26 +146,17 @@ std::string laminate_of(const db::SeriesRecord& s) {
 }
 
 // Text from the data inside a gnuplot label: enhanced mode reads _ ^ { } @ & ~
-// as markup, and the label sits in single quotes.
-std::string gp_text(const std::string& t) {
+// as markup, so each is escaped. In single quotes (key titles) a backslash
+// reaches enhanced mode as it is, and a quote is doubled; in double quotes
+// (titles, axis labels) gnuplot first turns \\ into \ and drops a backslash
+// before any other character, so every backslash is doubled (`gr_ep` as
+// `gr\\_ep`), and a quote is \".
+std::string gp_text(const std::string& t, char quote = '\'') {
+  const std::string escape = quote == '"' ? "\\\\" : "\\";
   std::string o;
   for (char c : t) {
-    if (c == '_' || c == '^' || c == '{' || c == '}' || c == '@' || c == '&' || c == '~') o += "\\";
-    if (c == '\'') o += '\'';
-    o += c;
-  }
-  return o;
-}
-
-// The same inside double quotes (titles, axis labels), where gnuplot first
-// turns \\ into \ and drops a backslash before any other character, so each
-// markup escape needs two (`gr_ep` as `gr\\_ep`), and a quote is \".
-std::string gp_text_dq(const std::string& t) {
-  std::string o;
-  for (char c : t) {
-    if (c == '_' || c == '^' || c == '{' || c == '}' || c == '@' || c == '&' || c == '~') o += "\\\\";
-    if (c == '"') o += "\\";
-    if (c == '\\') o += "\\\\\\";
+    if (c == '_' || c == '^' || c == '{' || c == '}' || c == '@' || c == '&' || c == '~' || c == '\\') o += escape;
+    if (c == quote || (c == '\\' && quote == '"')) o += quote == '"' ? '\\' : '\'';
     o += c;
   }
   return o;
@@ -241,8 +232,8 @@ std::string check_cell(const db::ResolutionCheck& c);
 Chart chart_emax(const fs::path& dir, const SeriesSummary& s) {
   const Axis a = axis_of(s.rec);
   Chart c{"emax_" + label_of(s.rec),
-          "Ê_{max} against " + gp_text_dq(a.label) + ", series " + label_of(s.rec) + "\\n" +
-              gp_text_dq(series_title(s.rec)) + "\\n" + gp_text_dq(check_cell(s.check)),
+          "Ê_{max} against " + gp_text(a.label, '"') + ", series " + label_of(s.rec) + "\\n" +
+              gp_text(series_title(s.rec), '"') + "\\n" + gp_text(check_cell(s.check), '"'),
           "Ê_max of each run of series " + label_of(s.rec) + " (" + series_title(s.rec) + "; " + s.rec.key +
               "): perforated runs as crosses, not perforated as open circles; Ê_max,b as the dashed line."};
   std::ostringstream d;
@@ -254,7 +245,8 @@ Chart chart_emax(const fs::path& dir, const SeriesSummary& s) {
       << (db::counts_as_failure(s.rec, r.outcome) ? 1 : 0) << " " << r.outcome << " " << r.id << "\n";
   }
   std::ostringstream b;
-  b << "set xlabel \"" << gp_text_dq(a.label) << (*a.unit ? std::string(" (") + a.unit + ")" : std::string()) << "\"\n"
+  b << "set xlabel \"" << gp_text(a.label, '"') << (*a.unit ? std::string(" (") + a.unit + ")" : std::string())
+    << "\"\n"
     << "set ylabel \"Ê_{max} (MJ/m^2)\"\nset offsets graph 0.05, graph 0.05, graph 0.1, graph 0.1\n";
   if (s.e_max_b.value) b << "EB = " << num(*s.e_max_b.value * kE, "%.10g") << "\n";
   b << "plot '" << c.name << ".dat' using 1:($3==1?$2:1/0) with points pt 2 ps 1.6 lw 2 lc rgb '#c00000'"
@@ -330,8 +322,8 @@ std::optional<Chart> chart_profile(const fs::path& dir, const SeriesSummary& s) 
   if (ps.empty()) return std::nullopt;
   const Axis a = axis_of(s.rec);
   Chart c{"profile_" + label_of(s.rec), "Ê(x) along the wall, series " + label_of(s.rec) + "\\n" +
-                                            gp_text_dq(series_title(s.rec)) + "\\n" +
-                                            gp_text_dq(check_cell(s.check)),
+                                            gp_text(series_title(s.rec), '"') + "\\n" +
+                                            gp_text(check_cell(s.check), '"'),
           "Fluence Ê(x) along the wall for the runs of series " + label_of(s.rec) +
               " that define its Ê_max,b bracket, averaged over the sensor's averaging width (the curve whose "
               "maximum is Ê_max) where the runs record it."};

@@ -268,9 +268,6 @@ TEST_F(Report, WritesEveryChartWithValidImagesDataRowsAndLinks) {
     EXPECT_NE(md.find(p), std::string::npos) << p;
 }
 
-// Two studies side by side (`--compare`): the series with the same key, one
-// with Table 2's laminate, one with another, point by point. Study B's wall
-// 1 2 mm series is perforated at 3.5 km/s where A's is not.
 // A searched scenario key such as materials.gr_ep.failure.scale is text from
 // the data: in the charts' titles and axis labels its underscores must stay
 // underscores, not turn the next letter into a subscript (gnuplot's enhanced
@@ -292,6 +289,9 @@ TEST(ReportKeyedVariable, AKeyWithUnderscoresIsDrawnAsWritten) {
   EXPECT_NE(svg.find(">materials.gr_ep.failure.scale<"), std::string::npos);
 }
 
+// Two studies side by side (`--compare`): the series with the same key, one
+// with Table 2's laminate, one with another, point by point. Study B's wall
+// 1 2 mm series is perforated at 3.5 km/s where A's is not.
 TEST_F(Report, TwoStudiesSideBySideSeriesBySeries) {
   {
     Store st = Store::open(db, OpenMode::ReadWrite);

@@ -519,6 +519,15 @@ TEST(PaperInput, TheFingerprintCoversTheMaterialsTheRunUsesAndNoOthers) {
   write("# a note\n" + edited("Aluminium EOS of Table 1 without strength", "Table 1's EOS, no strength"));
   EXPECT_EQ(scenario_fingerprint(load("gr_ep")), fp_table2);
   EXPECT_EQ(scenario_fingerprint(load("gr_ep_calibrated")), fp_calibrated);
+  // ... but a used material that no definition of the file names (a kind
+  // that derived one under a new name) makes every definition count: the
+  // unused material's edit is then seen.
+  auto renamed = load("gr_ep");
+  renamed.spec.materials.back().name += " (derived)";
+  write(original);
+  auto renamed_before = load("gr_ep");
+  renamed_before.spec.materials.back().name += " (derived)";
+  EXPECT_NE(scenario_fingerprint(renamed), scenario_fingerprint(renamed_before));
 }
 
 TEST(PaperInput, UnknownWallTypeNamesTheOptionAndTheKnownTypes) {
