@@ -293,11 +293,32 @@ FROM series se JOIN studies st ON st.id = se.study_id
 WHERE st.archived = 0 AND se.kind = 'threshold';
 )SQL";
 
+// A run already computed is not computed again (docs/studies.md "Runs
+// already computed"): each run keeps the fingerprint of its inputs, and a
+// run whose result was taken from an earlier one names it.
+const char* kV5 = R"SQL(
+ALTER TABLE runs ADD COLUMN fingerprint TEXT NOT NULL DEFAULT '';
+ALTER TABLE runs ADD COLUMN reused_from INTEGER;
+CREATE INDEX runs_fingerprint ON runs(fingerprint) WHERE fingerprint != '';
+
+DROP VIEW runs_view;
+CREATE VIEW runs_view AS
+SELECT r.id AS run_id, st.name AS study, se.key AS series, se.wall_type,
+       se.variable, r.value, r.seq, r.state, r.attempts, r.outcome,
+       r.e_max * 1e-6 AS e_max_MJ_m2, r.e_max_x * 1e3 AS e_max_x_mm,
+       r.i_max * 1e-3 AS i_max_kN_s_m2, r.i_max_x * 1e3 AS i_max_x_mm, r.end_reason,
+       r.wall_seconds, r.message, r.result_path, r.host, r.started_at, r.ended_at,
+       r.code_version, r.spec_hash, r.reused_from, r.fingerprint
+FROM runs r JOIN series se ON se.id = r.series_id JOIN studies st ON st.id = se.study_id
+WHERE st.archived = 0 AND r.check_resolution = '';
+)SQL";
+
 const std::vector<Migration> kMigrations = {
     {1, "studies, series and runs", kV1},
     {2, "series_view, runs_view and limits_view in display units", kV2},
     {3, "Î_max per run and Î_max,b per series, end reasons, resolution check runs, checks_view", kV3},
     {4, "any scenario key as a series variable: its display unit and failure side", kV4},
+    {5, "each run's input fingerprint, and the run a reused result came from", kV5},
 };
 }  // namespace
 

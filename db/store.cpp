@@ -88,6 +88,10 @@ class Stmt {
     if (sqlite3_column_type(st_, c) == SQLITE_NULL) return std::nullopt;
     return i32(c);
   }
+  std::optional<std::int64_t> opt_i64(int c) const {
+    if (sqlite3_column_type(st_, c) == SQLITE_NULL) return std::nullopt;
+    return i64(c);
+  }
   sqlite3_stmt* raw() { return st_; }
 
  private:
@@ -162,6 +166,8 @@ const char* kRunColumns =
     "wall_seconds, solver_settings, exit_code";
 const char* kRunColumnsV3 = ", i_max, i_max_x, end_reason, check_resolution";
 const char* kRunColumnsBeforeV3 = ", NULL, NULL, '', ''";
+const char* kRunColumnsV5 = ", fingerprint, reused_from";
+const char* kRunColumnsBeforeV5 = ", '', NULL";
 
 RunRecord read_run(const Stmt& q) {
   RunRecord r;
@@ -191,6 +197,8 @@ RunRecord read_run(const Stmt& q) {
   r.i_max_x = q.opt_real(c++);
   r.end_reason = q.text(c++);
   r.check_resolution = q.text(c++);
+  r.fingerprint = q.text(c++);
+  r.reused_from = q.opt_i64(c++);
   return r;
 }
 
@@ -325,7 +333,8 @@ std::string Store::series_columns() const {
          (schema_ >= 4 ? kSeriesColumnsV4 : kSeriesColumnsBeforeV4);
 }
 std::string Store::run_columns() const {
-  return std::string(kRunColumns) + (schema_ >= 3 ? kRunColumnsV3 : kRunColumnsBeforeV3);
+  return std::string(kRunColumns) + (schema_ >= 3 ? kRunColumnsV3 : kRunColumnsBeforeV3) +
+         (schema_ >= 5 ? kRunColumnsV5 : kRunColumnsBeforeV5);
 }
 std::string Store::run_kind_filter(RunKind kind) const {
   if (schema_ < 3) return kind == RunKind::Search ? "1" : "0";  // no check runs before version 3
@@ -545,11 +554,12 @@ void Store::finish_run(std::int64_t run_id, const RunEnd& e, int max_attempts) {
            "UPDATE runs SET state = 'completed', outcome = ?2, e_max = ?3, e_max_x = ?4, "
            "message = ?5, result_path = ?6, code_version = ?7, ended_at = ?8, wall_seconds = ?9, "
            "exit_code = ?10, executor_handle = CASE WHEN ?11 = '' THEN executor_handle ELSE ?11 END, "
-           "i_max = ?12, i_max_x = ?13, end_reason = ?14 WHERE id = ?1");
+           "i_max = ?12, i_max_x = ?13, end_reason = ?14, "
+           "fingerprint = CASE WHEN ?15 = '' THEN fingerprint ELSE ?15 END WHERE id = ?1");
     q.bind(1, run_id).bind(2, e.outcome).bind(3, e.e_max).bind(4, e.e_max_x).bind(5, e.message)
         .bind(6, e.result_path).bind(7, e.code_version).bind(8, e.ended_at).bind(9, e.wall_seconds)
         .bind(10, e.exit_code).bind(11, e.executor_handle).bind(12, e.i_max).bind(13, e.i_max_x)
-        .bind(14, e.end_reason);
+        .bind(14, e.end_reason).bind(15, e.fingerprint);
     q.run();
   } else {
     // attempts counts failures; below the limit the run goes back to the queue.
@@ -564,6 +574,42 @@ void Store::finish_run(std::int64_t run_id, const RunEnd& e, int max_attempts) {
         .bind(9, e.executor_handle).bind(10, e.end_reason);
     q.run();
   }
+  t.commit();
+}
+
+void Store::set_fingerprint(std::int64_t run_id, const std::string& fingerprint) {
+  Transaction t(*this);
+  Stmt q(db_, "UPDATE runs SET fingerprint = ?2 WHERE id = ?1");
+  q.bind(1, run_id).bind(2, fingerprint).run();
+  t.commit();
+}
+
+std::vector<RunRecord> Store::completed_runs_with_fingerprint(const std::string& fingerprint,
+                                                              const std::string& code_version) {
+  std::vector<RunRecord> out;
+  if (fingerprint.empty()) return out;
+  // Runs computed first before runs that were themselves reused, oldest first.
+  Stmt q(db_, "SELECT " + run_columns() +
+                  " FROM runs WHERE fingerprint = ?1 AND state = 'completed' AND (?2 = '' OR code_version = ?2) "
+                  "ORDER BY reused_from IS NOT NULL, id");
+  q.bind(1, fingerprint).bind(2, code_version);
+  while (q.step()) out.push_back(read_run(q));
+  return out;
+}
+
+void Store::finish_as_reused(std::int64_t run_id, const RunRecord& source, const std::string& message) {
+  Transaction t(*this);
+  const std::int64_t origin = source.reused_from ? *source.reused_from : source.id;
+  Stmt q(db_,
+         "UPDATE runs SET state = 'completed', outcome = ?2, e_max = ?3, e_max_x = ?4, i_max = ?5, "
+         "i_max_x = ?6, end_reason = ?7, message = ?8, run_dir = ?9, result_path = ?10, "
+         "code_version = ?11, ended_at = ?12, wall_seconds = NULL, exit_code = NULL, "
+         "fingerprint = ?13, reused_from = ?14 WHERE id = ?1 AND state = 'running'");
+  q.bind(1, run_id).bind(2, source.outcome).bind(3, source.e_max).bind(4, source.e_max_x).bind(5, source.i_max)
+      .bind(6, source.i_max_x).bind(7, source.end_reason).bind(8, message).bind(9, source.run_dir)
+      .bind(10, source.result_path).bind(11, source.code_version).bind(12, utc_now_iso8601())
+      .bind(13, source.fingerprint).bind(14, origin);
+  q.run();
   t.commit();
 }
 

@@ -101,6 +101,8 @@ struct RunRecord {
   std::optional<double> wall_seconds;
   std::string solver_settings;  // the command line of the run
   std::optional<int> exit_code;
+  std::string fingerprint;                 // of its inputs (docs/checkpoints.md); "" before schema 5
+  std::optional<std::int64_t> reused_from;  // its result is that run's (docs/studies.md "Runs already computed")
 };
 
 // The end of one run, as the executor saw it.
@@ -116,6 +118,7 @@ struct RunEnd {
   std::optional<int> exit_code;
   std::string ended_at;
   std::string executor_handle;  // kept when not empty
+  std::string fingerprint;      // of the inputs the run read (result.json); kept when empty
 };
 
 // A result table of a read-only query.
@@ -177,6 +180,18 @@ class Store {
   // Records the end of a run; a failure goes back to pending while
   // attempts < max_attempts, else stays failed.
   void finish_run(std::int64_t run_id, const RunEnd& end, int max_attempts);
+  // The fingerprint of a run's inputs, recorded when it starts.
+  void set_fingerprint(std::int64_t run_id, const std::string& fingerprint);
+  // Completed runs of any study in this store, archived ones too, whose
+  // inputs had this fingerprint and, unless code_version is "", that were
+  // computed by that version: first those computed, then those reused,
+  // oldest first.
+  std::vector<RunRecord> completed_runs_with_fingerprint(const std::string& fingerprint,
+                                                         const std::string& code_version);
+  // Completes a running run with the result of source (the same inputs):
+  // its outcome, loads, end reason, result file and directory, and
+  // reused_from naming the run that computed it. No wall time: it cost none.
+  void finish_as_reused(std::int64_t run_id, const RunRecord& source, const std::string& message);
   // Back to pending: a run interrupted by the orchestrator (not its own fault).
   void requeue_run(std::int64_t run_id);
   // Every run of the study left "running" by a process that is gone.

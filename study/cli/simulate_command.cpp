@@ -22,16 +22,20 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// result.json "input": what was run, for provenance.
+// result.json "input": what was run, for provenance, and the fingerprint of
+// the inputs, by which a study recognises the same computation again
+// (docs/studies.md "Runs already computed").
 class InputRecord : public solver::output::SummaryContributor {
  public:
   InputRecord(const LoadedScenario& s, std::vector<std::string> overrides, int threads)
-      : file_(s.file), kind_(s.kind), overrides_(std::move(overrides)), threads_(threads) {}
+      : file_(s.file), kind_(s.kind), fingerprint_(scenario_fingerprint(s)), overrides_(std::move(overrides)),
+        threads_(threads) {}
   void write_json(solver::output::JsonWriter& w) const override {
     w.key("input");
     w.begin_object();
     w.field("scenario_file", file_);
     w.field("kind", kind_);
+    w.field("fingerprint", fingerprint_);
     w.key("overrides");
     w.begin_array(true);
     for (const auto& o : overrides_) w.value(o);
@@ -41,7 +45,7 @@ class InputRecord : public solver::output::SummaryContributor {
   }
 
  private:
-  std::string file_, kind_;
+  std::string file_, kind_, fingerprint_;
   std::vector<std::string> overrides_;
   int threads_;
 };
@@ -289,7 +293,7 @@ int run_simulate(const SimulateOptions& options, std::FILE* err) {
       return 2;
     }
     run.resume = true;
-  } else if (scenario_file.empty() || out.empty()) {
+  } else if (scenario_file.empty() || (out.empty() && !options.print_fingerprint)) {
     std::fprintf(err, "whipple: error: simulate needs a SCENARIO and --out DIR (or --resume DIR)\n");
     return 2;
   }
@@ -299,6 +303,10 @@ int run_simulate(const SimulateOptions& options, std::FILE* err) {
   } catch (const InputError& e) {
     std::fprintf(err, "%s\n", e.formatted().c_str());
     return 2;
+  }
+  if (options.print_fingerprint) {
+    std::printf("%s\n", scenario_fingerprint(scenario).c_str());
+    return 0;
   }
   return simulate_loaded(scenario, out, run);
 }
@@ -338,6 +346,10 @@ void register_simulate(CLI::App& app) {
       ->check(CLI::NonNegativeNumber)
       ->type_name("N");
   cmd->add_flag("--quiet,-q", options->quiet, "No progress display (errors are still printed)");
+  cmd->add_flag("--fingerprint", options->print_fingerprint,
+                "Print the fingerprint of the run's inputs (the scenario and layup files, the materials "
+                "it uses, the --set options; docs/checkpoints.md) and exit without running: two runs "
+                "with the same fingerprint are the same computation");
   cmd->footer(
       "Exit status: 0 the run completed; 1 the run failed (non-finite state, step limit; "
       "result.json has \"status\": \"failed\" and the reason, frames written so far are kept); "

@@ -30,6 +30,7 @@ struct SimulateOptions {
   bool quiet = false;
   std::string checkpoint_every;        // a duration with its unit; empty: none (or the checkpoint's)
   std::string resume;                  // a run directory with a checkpoint
+  bool print_fingerprint = false;      // --fingerprint: print the inputs' fingerprint, run nothing
 };
 
 // Exit status of a run stopped by a signal after writing its checkpoint.

@@ -185,6 +185,7 @@ struct StudyCli {
   bool quiet = false;
   std::string runs_dir;
   bool converge = false;
+  std::string reuse = "same-version";
   // --executor slurm
   std::string partition, account, time_limit;
   int max_concurrent = 32;
@@ -284,6 +285,7 @@ StudyRunOptions run_options(const StudyCli& o) {
   opt.runs_dir = o.runs_dir;
   opt.quiet = o.quiet;
   opt.converge = o.converge;
+  opt.reuse = o.reuse;
   return opt;
 }
 
@@ -317,6 +319,14 @@ void add_common(CLI::App* cmd, StudyCli& o) {
   cmd->add_option("--threads-per-job", o.threads_per_job,
                   "Threads of each simulation (default: the cores left over, cores / jobs)")
       ->check(CLI::Range(1, 1024));
+}
+
+void add_reuse(CLI::App* cmd, StudyCli& o) {
+  cmd->add_option("--reuse", o.reuse,
+                  "A run whose inputs (scenario, layup, the materials it uses, options, preset) were computed "
+                  "before in this database takes that result: same-version (default) only from runs of this "
+                  "code version, any-version from any, off never (docs/studies.md \"Runs already computed\")")
+      ->check(CLI::IsMember({"same-version", "any-version", "off"}));
 }
 
 }  // namespace
@@ -372,6 +382,7 @@ void register_run(CLI::App& app) {
   auto* sbatch_arg = cmd->add_option("--sbatch-arg", o->sbatch_args,
                                      "slurm: one more sbatch option, as --sbatch-arg=--qos=long; repeatable");
   cmd->add_flag("--quiet,-q", o->quiet, "Print only errors and the final status");
+  add_reuse(cmd, *o);
   cmd->add_flag("--converge", o->converge,
                 "Once every series has ended, rerun the two runs that bracket each converged threshold at "
                 "the next finer resolution preset (as `whipple converge`); local or fake executor");
@@ -424,6 +435,7 @@ void register_converge(CLI::App& app) {
       ->check(CLI::IsMember({"local", "fake"}));
   cmd->add_option("--runs-dir", o->runs_dir, "Root of the run directories (default: FILE.runs beside the database)");
   cmd->add_flag("--quiet,-q", o->quiet, "Print only errors and the checks' summary");
+  add_reuse(cmd, *o);
   cmd->callback([o, ids]() {
     const StudyRunOptions opt = run_options(*o);
     run_command([&] { return converge(opt, *ids, std::cout); });

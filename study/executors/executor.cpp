@@ -77,6 +77,9 @@ db::RunEnd read_run_result(const std::string& run_dir, int exit_code, bool timed
     if (auto w = opt_number(r["wall_seconds"])) e.wall_seconds = w;
     if (r["message"]) e.message = r["message"].as<std::string>("");
     if (r["end_reason"] && r["end_reason"].IsScalar()) e.end_reason = r["end_reason"].as<std::string>("");
+    const YAML::Node in = r["input"];
+    if (in && in.IsMap() && in["fingerprint"] && in["fingerprint"].IsScalar())
+      e.fingerprint = in["fingerprint"].as<std::string>("");
   }
   if (timed_out) {
     e.completed = false;

@@ -146,6 +146,8 @@ int converge_study(db::Store& store, const db::StudyRecord& study, const std::ve
   ds.max_attempts = limits.max_attempts;
   ds.noun = "checks";
   ds.quiet = opt.quiet;
+  ds.reuse = opt.reuse;
+  ds.code_version = executor_code_version(opt);
   const std::unique_ptr<Executor> exec = executor_for(opt, study);
   const int status = drive(store, *exec, plan, ds, out);
   if (status != 0) return status;

@@ -211,6 +211,13 @@ std::unique_ptr<Executor> executor_for(const StudyRunOptions& opt, const db::Stu
   return make_executor(opt.executor, opt.jobs, opt.whipple_binary.empty() ? self_binary() : opt.whipple_binary, so);
 }
 
+std::string executor_code_version(const StudyRunOptions& opt) {
+  if (opt.executor == "fake") return "fake";
+  std::error_code ec;
+  if (!opt.whipple_binary.empty() && !fs::equivalent(opt.whipple_binary, self_binary(), ec)) return "";
+  return solver::output::version_string();
+}
+
 int usable_cores() {
   cpu_set_t set;
   if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
@@ -256,6 +263,8 @@ int run_study(const StudySpec& spec, const StudyRunOptions& options, std::ostrea
   ds.spec_hash = spec.hash;
   ds.max_attempts = spec.max_attempts;
   ds.quiet = opt.quiet;
+  ds.reuse = opt.reuse;
+  ds.code_version = executor_code_version(opt);
   const auto t_start = std::chrono::steady_clock::now();
   const int status = drive(store, *exec, plan, ds, out);
   exec.reset();

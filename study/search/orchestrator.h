@@ -26,6 +26,7 @@ struct StudyRunOptions {
   SlurmOptions slurm;              // --executor slurm (its tag is set here)
   bool quiet = false;
   bool converge = false;           // then check every converged series at the next finer preset
+  std::string reuse = "same-version";  // same-version | any-version | off (docs/studies.md "Runs already computed")
 };
 
 // The refusal of a changed study file (exit status 2, nothing written).
@@ -53,6 +54,10 @@ std::string runs_root(const std::string& db_path);
 std::string study_runs_root(const StudyRunOptions& opt, const db::StudyRecord& study);
 // The executor the options name (local, slurm or fake), for this study.
 std::unique_ptr<Executor> executor_for(const StudyRunOptions& opt, const db::StudyRecord& study);
+// The code version the executor's runs will record: this program's when it
+// runs them itself, "fake" for the testing executor, "" (unknown) for
+// another program named by whipple_binary.
+std::string executor_code_version(const StudyRunOptions& opt);
 
 // `whipple cancel`: stops the `whipple run` working on the study (SIGTERM;
 // one of a SLURM study leaves its jobs, one of local runs stops them), then

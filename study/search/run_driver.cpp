@@ -12,8 +12,9 @@
 #include <ostream>
 #include <set>
 
-#include "study/search/planner.h"
+#include "study/input/scenario_io.h"
 #include "study/input/units.h"
+#include "study/search/planner.h"
 
 namespace whipple::study {
 
@@ -33,6 +34,14 @@ std::string self_binary() {
     if (fs::exists(now, ec)) path = now;
   }
   return path;
+}
+
+std::string input_fingerprint(const RunRequest& r) {
+  try {
+    return scenario_fingerprint(load_scenario(r.scenario, r.overrides));
+  } catch (const std::exception&) {
+    return "";
+  }
 }
 
 namespace {
@@ -98,7 +107,7 @@ class Driver {
     for (;;) {
       if (g_stop) return stop();
       derive_changed();
-      dispatch();
+      if (dispatch()) continue;  // results reused: derive again before waiting
       if (all_terminal() && inflight_.empty()) return 0;
       if (inflight_.empty()) return stuck();
       for (auto& c : exec_.wait(0.5)) take_in(c);
@@ -155,9 +164,10 @@ class Driver {
     const double mean = timed_runs_ ? run_seconds_ / timed_runs_ : NAN;
     const int lanes = std::max(1, exec_.slots());
     const double eta = std::isnan(mean) ? NAN : mean * std::ceil(double(remaining) / lanes);
-    char head[192];
-    std::snprintf(head, sizeof head, "[%s %d/%zu done | runs %d done, %zu running, %d failed | ETA %s] ",
-                  s_.noun.c_str(), done, plan_.items.size(), completed_, inflight_.size(), failed_,
+    char head[224];
+    const std::string reused = reused_ ? " (" + std::to_string(reused_) + " reused)" : std::string();
+    std::snprintf(head, sizeof head, "[%s %d/%zu done | runs %d done%s, %zu running, %d failed | ETA %s] ",
+                  s_.noun.c_str(), done, plan_.items.size(), completed_, reused.c_str(), inflight_.size(), failed_,
                   std::isnan(eta) ? "?" : format_duration(eta).c_str());
     out_ << head << event << "\n" << std::flush;
   }
@@ -178,39 +188,76 @@ class Driver {
                        [&](const auto& kv) { return kv.second.item == i && kv.second.value == v; });
   }
 
+  // A completed run with these inputs, and this code version unless any
+  // version will do, whose result file is still there; or none.
+  std::optional<db::RunRecord> reusable(const std::string& fingerprint, std::int64_t self) {
+    if (fingerprint.empty() || s_.reuse == "off") return std::nullopt;
+    if (s_.reuse == "same-version" && s_.code_version.empty()) return std::nullopt;
+    const std::string version = s_.reuse == "same-version" ? s_.code_version : "";
+    for (const auto& r : store_.completed_runs_with_fingerprint(fingerprint, version)) {
+      std::error_code ec;
+      if (r.id != self && !r.result_path.empty() && fs::exists(r.result_path, ec)) return r;
+    }
+    return std::nullopt;
+  }
+
   // Recorded as running before it starts: if this process dies in between,
   // the next drive finds it "running" and runs it again (or, on a cluster,
-  // finds its job by the run id in the job's comment).
+  // finds its job by the run id in the job's comment). A run whose inputs
+  // were computed before is completed at once with that result; returns
+  // true for such a run.
   bool start(std::size_t i, double v) {
-    const DriveItem& it = plan_.items[i];
+    DriveItem& it = plan_.items[i];
     db::RunRecord probe;
     probe.value = v;
     probe.run_dir = run_dir_for(s_.root, it, v);
     for (const auto& r : it.runs)
       if (r.value == v) probe = r;
+    db::Transaction t(store_);
     const db::RunRecord run =
         store_.start_run(it.rec.id, v, probe.run_dir, this_host(), "", db::utc_now_iso8601(), s_.spec_hash,
                          exec_.describe(plan_.request(i, probe)), it.check_resolution);
     if (run.state != "running") return false;  // completed or failed meanwhile: refresh sees it
-    batch_.push_back(plan_.request(i, run));
+    RunRequest request = plan_.request(i, run);
+    const std::string fingerprint = input_fingerprint(request);
+    if (!fingerprint.empty()) store_.set_fingerprint(run.id, fingerprint);
+    if (const auto source = reusable(fingerprint, run.id)) {
+      const std::int64_t origin = source->reused_from ? *source->reused_from : source->id;
+      const std::string why = "reused the result of run " + std::to_string(origin) +
+                              " (the same inputs; computed by " + source->code_version + ")";
+      store_.finish_as_reused(run.id, *source, why);
+      it.dirty = true;
+      t.commit();
+      count_completed(std::nullopt);
+      ++reused_;
+      print_progress("run " + std::to_string(run.id) + " " + it.label + " at " + value_text(it.rec, v) + ": " +
+                     (source->outcome.empty() ? std::string("completed") : source->outcome) + ", " + why);
+      return true;
+    }
+    t.commit();
+    batch_.push_back(std::move(request));
     batch_info_.push_back({i, v, run.attempts, ""});
-    return true;
+    return false;
   }
 
   bool free_slot() const { return exec_.in_flight() + static_cast<int>(batch_.size()) < exec_.slots(); }
 
-  // What the items want, while there are free slots: all of this pass's runs at once.
-  void dispatch() {
+  // What the items want, while there are free slots: all of this pass's
+  // runs at once. True when a run took an earlier result (its item then
+  // wants new values).
+  bool dispatch() {
     batch_.clear();
     batch_info_.clear();
+    bool reused = false;
     for (std::size_t i = 0; i < plan_.items.size() && free_slot(); ++i) {
       if (plan_.items[i].terminal) continue;
       for (double v : plan_.items[i].wanted) {
         if (!free_slot()) break;
-        if (!in_flight(i, v)) start(i, v);
+        if (!in_flight(i, v)) reused |= start(i, v);
       }
     }
     if (!batch_.empty()) submit();
+    return reused;
   }
 
   void submit() {
@@ -320,7 +367,7 @@ class Driver {
   std::map<std::int64_t, InFlight> inflight_;
   std::vector<RunRequest> batch_;
   std::vector<InFlight> batch_info_;
-  int completed_ = 0, failed_ = 0, timed_runs_ = 0;
+  int completed_ = 0, failed_ = 0, timed_runs_ = 0, reused_ = 0;
   double run_seconds_ = 0;
 };
 

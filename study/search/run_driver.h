@@ -54,6 +54,13 @@ struct DriveSettings {
   int max_attempts = 3;
   std::string noun = "series";  // the progress line's word for the items
   bool quiet = false;
+  // A run whose inputs were computed before (the same fingerprint: scenario,
+  // layup, the materials it uses, its options and preset) takes that run's
+  // result instead of running (docs/studies.md "Runs already computed"):
+  // "same-version" only from runs of this code version (code_version, the
+  // executor's; none when it is unknown), "any-version" from any, "off" never.
+  std::string reuse = "same-version";
+  std::string code_version;
 };
 
 // 0: every item reached an end; 1: no item can make progress (printed);
@@ -63,5 +70,10 @@ int drive(db::Store& store, Executor& exec, DrivePlan& plan, const DriveSettings
 
 // The program that runs `whipple simulate` (this one).
 std::string self_binary();
+
+// The fingerprint of the inputs a request runs (scenario_fingerprint of its
+// scenario with its options), or "" when they do not load (the run then
+// fails and says why).
+std::string input_fingerprint(const RunRequest& r);
 
 }  // namespace whipple::study

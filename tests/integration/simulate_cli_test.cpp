@@ -276,6 +276,24 @@ TEST_F(SimulateCli, OverridesReachTheRun) {
   EXPECT_NE(json.find("\"time.end=0.3us\""), std::string::npos);
 }
 
+// --fingerprint prints what result.json records for the same inputs, and
+// runs nothing; another --set value is another computation.
+TEST_F(SimulateCli, TheFingerprintIsTheOneTheRunRecords) {
+  const fs::path out = dir_ / "out";
+  const std::string scenario = (dir_ / "tiny.yaml").string(), set = " --set time.end=0.3us";
+  const std::string print = (dir_ / "fingerprint.txt").string();
+  ASSERT_EQ(run("simulate " + scenario + set + " --fingerprint > " + print), 0) << err_;
+  std::string fingerprint = read_file(print);
+  ASSERT_FALSE(fingerprint.empty());
+  fingerprint.pop_back();  // the newline
+  EXPECT_TRUE(std::regex_match(fingerprint, std::regex("[0-9a-f]{64}"))) << fingerprint;  // a SHA-256
+  EXPECT_FALSE(fs::exists(out));
+  ASSERT_EQ(run("simulate " + scenario + " --out " + out.string() + " --threads 1 -q" + set), 0) << err_;
+  EXPECT_EQ(json_string(read_file(out / "result.json"), "fingerprint"), fingerprint);
+  ASSERT_EQ(run("simulate " + scenario + " --set time.end=0.31us --fingerprint > " + print), 0) << err_;
+  EXPECT_NE(read_file(print), fingerprint + "\n");
+}
+
 TEST_F(SimulateCli, RerunIntoTheSameDirectoryReplacesTheOldSeries) {
   const fs::path out = dir_ / "out";
   const std::string base = "simulate " + (dir_ / "tiny.yaml").string() + " --out " + out.string() + " --threads 1 -q";

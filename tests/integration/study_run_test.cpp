@@ -5,6 +5,7 @@
 // database byte-identical; a changed study file is refused.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
@@ -432,4 +433,101 @@ TEST(StudyRun, BadStudyFilesExitTwoAndLeaveTheDatabaseByteIdentical) {
     fs::remove(bad);
   }
   EXPECT_EQ(fs::exists(s.db() + ".lock"), lock_before);
+}
+
+// A run whose inputs were computed before takes that result instead of
+// running (docs/studies.md "Runs already computed"). The studies name the
+// paper's wall scenario, so each run's inputs load and have a fingerprint;
+// the testing executor never reads them. Case C's first run (4 km/s,
+// 0.11 g/cm, 1.4 mm) is Case A's 4 km/s run: with one job Case A ends first
+// and Case C takes its result. Bisection, so that each study asks for the
+// same values whatever the store already holds (the guided search learns
+// from other studies' series on the same wall).
+TEST(StudyRun, ARunWhoseInputsWereComputedBeforeTakesThatResult) {
+  Scratch s("reuse");
+  const std::string scenario = (fs::path(WHIPPLE_TEST_SOURCE_DIR) / "templates" / "paper" / "wall.yaml").string();
+  auto study = [&](const std::string& name, const std::string& set) {
+    const fs::path f = s.dir / (name + ".yaml");
+    std::ofstream(f) << "study:\n  name: " << name << "\n  scenario: " << scenario
+                     << "\n  resolution: coarse\n  search_method: bisection\n  series:\n"
+                        "    - name: a\n      wall_type: 1\n      wall_thickness: 16 mm\n"
+                        "      projectile_mass: 0.11 g/cm\n      shield_thickness: 1.4 mm\n"
+                     << set
+                     << "      search: {variable: velocity, bracket: [2.0 km/s, 4.0 km/s], tolerance: 0.1 km/s}\n"
+                        "    - name: c\n      wall_type: 1\n      wall_thickness: 16 mm\n      velocity: 4 km/s\n"
+                        "      projectile_mass: 0.11 g/cm\n"
+                     << set << "      search: {variable: shield_thickness, bracket: [1.4 mm, 4.0 mm], tolerance: 0.2 mm}\n";
+    return f.string();
+  };
+  auto run = [&](const std::string& name, const std::string& reuse, const std::string& set = "") {
+    const Result r = cli(s, {"run", study(name, set), "--db", s.db(), "--executor", "fake", "--jobs", "1", "--reuse", reuse},
+                         kFastEnv);
+    EXPECT_EQ(r.status, 0) << name << ": " << r.err;
+    return r;
+  };
+  // Per study: its runs, and how many of them were reused.
+  auto count = [&](const std::string& name, const std::string& where) {
+    Store st = Store::open(s.db(), OpenMode::ReadOnly);
+    return num(st.query("SELECT count(*) FROM runs r JOIN series se ON se.id = r.series_id JOIN studies st ON "
+                        "st.id = se.study_id WHERE st.name = ?1 AND r.state = 'completed' AND " + where,
+                        {name}).rows[0][0]);
+  };
+  auto thresholds = [&](const std::string& name) {
+    Store st = Store::open(s.db(), OpenMode::ReadOnly);
+    std::vector<double> t;
+    for (const auto& row : st.query("SELECT se.threshold FROM series se JOIN studies st ON st.id = se.study_id "
+                                    "WHERE st.name = ?1 ORDER BY se.key", {name}).rows)
+      t.push_back(num(row[0]));
+    return t;
+  };
+
+  // Within one study: Case C's 1.4 mm run is Case A's 4 km/s run.
+  const Result first = run("first", "same-version");
+  EXPECT_NE(first.out.find("reused the result of run"), std::string::npos) << first.out;
+  EXPECT_EQ(count("first", "r.reused_from IS NOT NULL"), 1.0);
+  {
+    Store st = Store::open(s.db(), OpenMode::ReadOnly);
+    const auto pair = st.query(
+        "SELECT c.e_max, a.e_max, c.outcome, a.outcome, c.wall_seconds IS NULL, c.result_path = a.result_path "
+        "FROM runs c JOIN runs a ON a.id = c.reused_from JOIN series sa ON sa.id = a.series_id "
+        "WHERE sa.key LIKE 'a%' AND a.value = 4000");
+    ASSERT_EQ(pair.rows.size(), 1u);
+    EXPECT_EQ(num(pair.rows[0][0]), num(pair.rows[0][1]));  // the very numbers, not a rerun's
+    EXPECT_EQ(str(pair.rows[0][2]), str(pair.rows[0][3]));
+    EXPECT_EQ(num(pair.rows[0][4]), 1.0);  // it cost no time
+    EXPECT_EQ(num(pair.rows[0][5]), 1.0);  // the report reads the result it came from
+  }
+  const double runs = count("first", "1");
+  ASSERT_GT(runs, 4.0);
+  const std::vector<double> limits = thresholds("first");
+
+  // The same series again in another study: every run reused, the same limits.
+  run("again", "same-version");
+  EXPECT_EQ(count("again", "1"), runs);
+  EXPECT_EQ(count("again", "r.reused_from IS NULL"), 0.0);
+  EXPECT_EQ(thresholds("again"), limits);
+
+  // --reuse off: every run computed.
+  run("off", "off");
+  EXPECT_EQ(count("off", "r.reused_from IS NOT NULL"), 0.0);
+  EXPECT_EQ(count("off", "1"), runs);
+  EXPECT_EQ(thresholds("off"), limits);
+
+  // Another input (the calibrated laminate): nothing to reuse but its own
+  // Case A run in Case C.
+  run("laminate", "same-version", "      set: {wall.laminate: gr_ep_calibrated}\n");
+  EXPECT_EQ(count("laminate", "r.reused_from IS NOT NULL"), 1.0);
+
+  // Results of another code version: only with any-version.
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(s.db().c_str(), &db), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(db, "UPDATE runs SET code_version = 'another'", nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(db);
+  }
+  run("other-version", "same-version");
+  EXPECT_EQ(count("other-version", "r.reused_from IS NOT NULL"), 1.0);  // only its own Case A run
+  run("any-version", "any-version");
+  EXPECT_EQ(count("any-version", "r.reused_from IS NULL"), 0.0);
+  EXPECT_EQ(thresholds("any-version"), limits);
 }
