@@ -38,14 +38,17 @@ if(WHIPPLE_OPENMP)
   find_package(OpenMP REQUIRED)
 endif()
 
-# Code version recorded in every run result and report (provenance).
-execute_process(COMMAND git describe --always --dirty --tags
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE WHIPPLE_GIT_VERSION OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT WHIPPLE_GIT_VERSION)
-  set(WHIPPLE_GIT_VERSION "unknown")
-endif()
+# Code version recorded in every run result and report (provenance), and by
+# which a study decides whether a stored result is this code's
+# (docs/studies.md "Runs already computed"): `git describe` at every build,
+# not only at configure time.
+set(WHIPPLE_GIT_VERSION_ARGS -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DIN=${CMAKE_SOURCE_DIR}/cmake/git_version.cpp.in
+    -DOUT=${CMAKE_BINARY_DIR}/generated/git_version.cpp)
+execute_process(COMMAND ${CMAKE_COMMAND} ${WHIPPLE_GIT_VERSION_ARGS} -P ${CMAKE_SOURCE_DIR}/cmake/git_version.cmake)
+add_custom_target(whipple_git_version
+                  COMMAND ${CMAKE_COMMAND} ${WHIPPLE_GIT_VERSION_ARGS} -P ${CMAKE_SOURCE_DIR}/cmake/git_version.cmake
+                  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/git_version.cpp
+                  COMMENT "git version")
 
 function(whipple_glob out dir)
   file(GLOB_RECURSE _src CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${dir}/*.cpp)
@@ -54,8 +57,8 @@ endfunction()
 
 # --- solver: the SPH engine (no YAML, SQL or CLI in it) ---------------------
 whipple_glob(SOLVER_SRC solver)
-configure_file(${CMAKE_SOURCE_DIR}/cmake/git_version.cpp.in ${CMAKE_BINARY_DIR}/generated/git_version.cpp @ONLY)
 add_library(whipple_solver STATIC ${SOLVER_SRC} ${CMAKE_BINARY_DIR}/generated/git_version.cpp)
+add_dependencies(whipple_solver whipple_git_version)
 target_include_directories(whipple_solver PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(whipple_solver PUBLIC Eigen3::Eigen)
 target_compile_definitions(whipple_solver PUBLIC WHIPPLE_VERSION="${PROJECT_VERSION}")

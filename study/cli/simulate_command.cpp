@@ -241,9 +241,16 @@ int simulate_loaded(const LoadedScenario& scenario, const fs::path& out, const R
     std::fprintf(err, "whipple: error: %s\n", e.what());
     return 1;
   }
-  // The run has its result: a checkpoint of it would only be resumed by mistake.
-  fs::remove(out / ck::kFileName, ec);
   ck::remove_stale_temporaries(out);
+  if (status == 0) {
+    // The run has its result: a checkpoint of it would only be resumed by mistake.
+    fs::remove(out / ck::kFileName, ec);
+  } else if (checkpointer && fs::exists(out / ck::kFileName, ec)) {
+    // A failed run keeps its last checkpoint: the hours before it are not
+    // lost, and `--resume` reproduces the failure from there.
+    std::fprintf(err, "whipple: the last checkpoint is kept; `whipple simulate --resume %s` runs again from it\n",
+                 out.string().c_str());
+  }
   return status;
 }
 
@@ -328,7 +335,7 @@ void register_simulate(CLI::App& app) {
   cmd->add_option("--checkpoint-every", options->checkpoint_every,
                   "Write DIR/checkpoint.bin every DURATION of wall clock (e.g. `10 min`), and on "
                   "SIGTERM or SIGUSR1 (then stop with exit status 3). It is removed once the run "
-                  "has its result (docs/checkpoints.md)")
+                  "has completed, and kept when it fails (docs/checkpoints.md)")
       ->type_name("DURATION");
   cmd->add_option("--resume", options->resume,
                   "Continue the run in DIR from its checkpoint (same scenario, options and "

@@ -36,6 +36,11 @@ std::string self_binary() {
   return path;
 }
 
+bool identifies_code(const std::string& version) {
+  return !version.empty() && version.find("-dirty") == std::string::npos &&
+         version.find("unknown") == std::string::npos;
+}
+
 std::string input_fingerprint(const RunRequest& r) {
   try {
     return scenario_fingerprint(load_scenario(r.scenario, r.overrides));
@@ -192,7 +197,7 @@ class Driver {
   // version will do, whose result file is still there; or none.
   std::optional<db::RunRecord> reusable(const std::string& fingerprint, std::int64_t self) {
     if (fingerprint.empty() || s_.reuse == "off") return std::nullopt;
-    if (s_.reuse == "same-version" && s_.code_version.empty()) return std::nullopt;
+    if (s_.reuse == "same-version" && !identifies_code(s_.code_version)) return std::nullopt;
     const std::string version = s_.reuse == "same-version" ? s_.code_version : "";
     for (const auto& r : store_.completed_runs_with_fingerprint(fingerprint, version)) {
       std::error_code ec;

@@ -58,7 +58,8 @@ struct DriveSettings {
   // layup, the materials it uses, its options and preset) takes that run's
   // result instead of running (docs/studies.md "Runs already computed"):
   // "same-version" only from runs of this code version (code_version, the
-  // executor's; none when it is unknown), "any-version" from any, "off" never.
+  // executor's; none when it is unknown or a build with uncommitted changes),
+  // "any-version" from any, "off" never.
   std::string reuse = "same-version";
   std::string code_version;
 };
@@ -70,6 +71,11 @@ int drive(db::Store& store, Executor& exec, DrivePlan& plan, const DriveSettings
 
 // The program that runs `whipple simulate` (this one).
 std::string self_binary();
+
+// Whether a code version names one code: not an unknown one, nor a build
+// from a tree with uncommitted changes ("-dirty"), which names none. Only
+// such a version's results are reused under "same-version".
+bool identifies_code(const std::string& version);
 
 // The fingerprint of the inputs a request runs (scenario_fingerprint of its
 // scenario with its options), or "" when they do not load (the run then

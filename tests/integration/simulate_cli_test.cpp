@@ -331,6 +331,25 @@ TEST_F(SimulateCli, StepLimitFailsWithStatusOne) {
   EXPECT_NE(json_string(json, "message").find("step limit"), std::string::npos) << json;
 }
 
+// A failed run keeps its last checkpoint (docs/checkpoints.md): resumed, it
+// runs again from there and fails at the same step. A small Courant factor
+// so that the step limit comes before the end time.
+TEST_F(SimulateCli, AFailedRunKeepsItsCheckpointAndResumingReproducesTheFailure) {
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(run("simulate " + (dir_ / "tiny.yaml").string() + " --out " + out.string() +
+                " --threads 1 -q --checkpoint-every 1ms --set time.courant=0.01 --set time.max_steps=400"),
+            1)
+      << err_;
+  EXPECT_EQ(json_string(read_file(out / "result.json"), "status"), "failed");
+  ASSERT_TRUE(fs::exists(out / "checkpoint.bin")) << err_;
+  EXPECT_NE(err_.find("the last checkpoint is kept"), std::string::npos) << err_;
+  ASSERT_EQ(run("simulate --resume " + out.string() + " --threads 1 -q"), 1) << err_;
+  const std::string json = read_file(out / "result.json");
+  EXPECT_EQ(json_string(json, "status"), "failed");
+  EXPECT_EQ(json_number(json, "steps"), 400);
+  EXPECT_GT(json_number(json, "resumed_from_time_s"), 0.0) << json;
+}
+
 TEST_F(SimulateCli, HelpExplainsEveryOption) {
   EXPECT_EQ(run("simulate --help > " + (dir_ / "help.txt").string()), 0);
   const std::string help = read_file(dir_ / "help.txt");

@@ -1,11 +1,13 @@
 // A run's result.json as the study layer reads it (read_run_result): the
 // impulse keys are taken when present and stay absent when an older result
-// lacks them, never read as 0; the end reason is kept, also for a failed run.
+// lacks them, never read as 0; the end reason is kept, also for a failed run;
+// the input fingerprint is read, and which code versions identify a code.
 #include <gtest/gtest.h>
 
 #include <fstream>
 
 #include "study/executors/executor.h"
+#include "study/search/run_driver.h"
 #include "support/files.h"
 
 using whipple::study::read_run_result;
@@ -45,4 +47,25 @@ TEST(RunResult, AFailedRunKeepsItsEndReason) {
   EXPECT_FALSE(e.completed);
   EXPECT_EQ(e.message, "step limit");
   EXPECT_EQ(e.end_reason, "hard_limit");
+}
+
+// The fingerprint of the inputs, by which a later study recognises the same
+// computation (docs/studies.md "Runs already computed"); absent in older results.
+TEST(RunResult, TheInputFingerprintIsReadWhenPresent) {
+  ScratchDir d("whipple_run_result_fingerprint");
+  write_result(d, R"({"status": "completed", "outcome": "NP", "input": {"scenario_file": "w.yaml",
+                      "fingerprint": "ab12", "overrides": ["velocity=4000m/s"]}})");
+  EXPECT_EQ(read_run_result(d.dir.string(), 0, false, 0, 1.0).fingerprint, "ab12");
+  write_result(d, R"({"status": "completed", "outcome": "NP", "input": {"scenario_file": "w.yaml"}})");
+  EXPECT_EQ(read_run_result(d.dir.string(), 0, false, 0, 1.0).fingerprint, "");
+}
+
+// Only a version that names one code lets "same-version" reuse results.
+TEST(RunResult, OnlyACommittedVersionIdentifiesItsCode) {
+  using whipple::study::identifies_code;
+  EXPECT_TRUE(identifies_code("0.1.0 (git 64594a0)"));
+  EXPECT_TRUE(identifies_code("0.1.0 (git v0.2-3-g64594a0)"));
+  EXPECT_FALSE(identifies_code("0.1.0 (git 64594a0-dirty)"));  // uncommitted changes: any code
+  EXPECT_FALSE(identifies_code("0.1.0 (git unknown)"));        // built outside a git checkout
+  EXPECT_FALSE(identifies_code(""));
 }
