@@ -597,9 +597,11 @@ std::vector<RunRecord> Store::completed_runs_with_fingerprint(const std::string&
   return out;
 }
 
-void Store::finish_as_reused(std::int64_t run_id, const RunRecord& source, const std::string& message) {
+std::int64_t Store::finish_as_reused(std::int64_t run_id, const RunRecord& source) {
   Transaction t(*this);
   const std::int64_t origin = source.reused_from ? *source.reused_from : source.id;
+  const std::string message = "reused the result of run " + std::to_string(origin) +
+                              " (the same inputs; computed by " + source.code_version + ")";
   Stmt q(db_,
          "UPDATE runs SET state = 'completed', outcome = ?2, e_max = ?3, e_max_x = ?4, i_max = ?5, "
          "i_max_x = ?6, end_reason = ?7, message = ?8, run_dir = ?9, result_path = ?10, "
@@ -611,6 +613,7 @@ void Store::finish_as_reused(std::int64_t run_id, const RunRecord& source, const
       .bind(13, source.fingerprint).bind(14, origin);
   q.run();
   t.commit();
+  return origin;
 }
 
 void Store::requeue_run(std::int64_t run_id) {

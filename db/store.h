@@ -190,8 +190,9 @@ class Store {
                                                          const std::string& code_version);
   // Completes a running run with the result of source (the same inputs):
   // its outcome, loads, end reason, result file and directory, and
-  // reused_from naming the run that computed it. No wall time: it cost none.
-  void finish_as_reused(std::int64_t run_id, const RunRecord& source, const std::string& message);
+  // reused_from naming the run that computed it (returned; the message
+  // names it too). No wall time: it cost none.
+  std::int64_t finish_as_reused(std::int64_t run_id, const RunRecord& source);
   // Back to pending: a run interrupted by the orchestrator (not its own fault).
   void requeue_run(std::int64_t run_id);
   // Every run of the study left "running" by a process that is gone.

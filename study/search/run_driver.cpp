@@ -227,16 +227,14 @@ class Driver {
     const std::string fingerprint = input_fingerprint(request);
     if (!fingerprint.empty()) store_.set_fingerprint(run.id, fingerprint);
     if (const auto source = reusable(fingerprint, run.id)) {
-      const std::int64_t origin = source->reused_from ? *source->reused_from : source->id;
-      const std::string why = "reused the result of run " + std::to_string(origin) +
-                              " (the same inputs; computed by " + source->code_version + ")";
-      store_.finish_as_reused(run.id, *source, why);
+      const std::int64_t origin = store_.finish_as_reused(run.id, *source);
       it.dirty = true;
       t.commit();
       count_completed(std::nullopt);
       ++reused_;
       print_progress("run " + std::to_string(run.id) + " " + it.label + " at " + value_text(it.rec, v) + ": " +
-                     (source->outcome.empty() ? std::string("completed") : source->outcome) + ", " + why);
+                     (source->outcome.empty() ? std::string("completed") : source->outcome) +
+                     ", reused the result of run " + std::to_string(origin));
       return true;
     }
     t.commit();

@@ -488,7 +488,8 @@ TEST(StudyRun, ARunWhoseInputsWereComputedBeforeTakesThatResult) {
   {
     Store st = Store::open(s.db(), OpenMode::ReadOnly);
     const auto pair = st.query(
-        "SELECT c.e_max, a.e_max, c.outcome, a.outcome, c.wall_seconds IS NULL, c.result_path = a.result_path "
+        "SELECT c.e_max, a.e_max, c.outcome, a.outcome, c.wall_seconds IS NULL, c.result_path = a.result_path, "
+        "c.message LIKE 'reused the result of run ' || a.id || ' (%' "
         "FROM runs c JOIN runs a ON a.id = c.reused_from JOIN series sa ON sa.id = a.series_id "
         "WHERE sa.key LIKE 'a%' AND a.value = 4000");
     ASSERT_EQ(pair.rows.size(), 1u);
@@ -496,6 +497,7 @@ TEST(StudyRun, ARunWhoseInputsWereComputedBeforeTakesThatResult) {
     EXPECT_EQ(str(pair.rows[0][2]), str(pair.rows[0][3]));
     EXPECT_EQ(num(pair.rows[0][4]), 1.0);  // it cost no time
     EXPECT_EQ(num(pair.rows[0][5]), 1.0);  // the report reads the result it came from
+    EXPECT_EQ(num(pair.rows[0][6]), 1.0);  // and its message names that run
   }
   const double runs = count("first", "1");
   ASSERT_GT(runs, 4.0);
