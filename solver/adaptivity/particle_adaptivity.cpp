@@ -52,6 +52,11 @@ void AdaptivitySettings::validate() const {
   if (max_particles == 0)
     throw AdaptivityParameterError("max_particles",
                                    "adaptivity parameter `max_particles` must be positive");
+  if (!(min_mass_fraction >= 0.0 && min_mass_fraction <= 0.1))
+    throw AdaptivityParameterError("min_mass_fraction",
+                                   "adaptivity parameter `min_mass_fraction` must lie in [0, 0.1] (a "
+                                   "fraction of the lattice mass; new particles of the unstretched "
+                                   "lattice have about 1/3 of it), got " + number(min_mass_fraction));
   if (h_over_dx != 0.0 && !(h_over_dx >= 1.0 && h_over_dx <= 2.0))
     throw AdaptivityParameterError("h_over_dx",
                                    "adaptivity parameter `h_over_dx` must be 0 (the scenario's) or lie "
@@ -71,6 +76,7 @@ void ParticleAdaptivity::initialize(const Model& model, const ParticleSet& ps, S
   // h/Δx of each layer from its initial particles: the lattice has an area
   // of Δx² per particle (m = ρ0 Δx², or ρ0 r Δx² for a ring).
   h_ratio_.assign(static_cast<std::size_t>(layers), 0.0);
+  rho0_.assign(static_cast<std::size_t>(layers), 0.0);
   std::vector<double> count(static_cast<std::size_t>(layers), 0.0);
   for (std::size_t i = 0; i < ps.size(); ++i) {
     const auto l = static_cast<std::size_t>(ps.layer[i]);
@@ -81,10 +87,12 @@ void ParticleAdaptivity::initialize(const Model& model, const ParticleSet& ps, S
                             : ps.rho[i];
     // The lattice radius x0: the ring was made there, with m = ρ0 x0 Δx².
     h_ratio_[l] += ps.h[i] / std::sqrt(particle_area(symmetry_, ps.mass[i], rho0, ps.x0[i], ps.h[i]));
+    rho0_[l] += rho0;
     count[l] += 1.0;
   }
   for (std::size_t l = 0; l < h_ratio_.size(); ++l) {
     h_ratio_[l] = count[l] > 0 ? h_ratio_[l] / count[l] : 1.2;
+    rho0_[l] = count[l] > 0 ? rho0_[l] / count[l] : 0.0;
     if (settings_.h_over_dx > 0) h_ratio_[l] = settings_.h_over_dx;
   }
   std::int32_t max_id = -1;
@@ -201,6 +209,24 @@ void ParticleAdaptivity::generate(ParticleSet& ps, const Model& model, const Per
     const double dma = share, dmb = share;
     const double M = dma + dmb;
     const double wa = dma / M, wb = dmb / M;
+    // The mass floor: the new particle and what each donor keeps, as areas at
+    // ρ0 (m/ρ0, or m/(ρ0 r) for a ring), against min_mass_fraction · Δx².
+    if (settings_.min_mass_fraction > 0) {
+      const auto l = static_cast<std::size_t>(t.layer);
+      const double floor_area = settings_.min_mass_fraction * spacing_[l] * spacing_[l];
+      const double xq = ps.x[a] + wb * px.dx(ps.x[b], ps.x[a]);
+      const double hq = std::min(ps.h[a], ps.h[b]);
+      auto below = [&](double m, double x, double h) {
+        return particle_area(symmetry_, m, rho0_[l], x, h) < floor_area;
+      };
+      if (below(M, xq, hq) || below(ps.mass[a] - dma, ps.x[a], ps.h[a]) ||
+          below(ps.mass[b] - dmb, ps.x[b], ps.h[b])) {
+        mesh_.drop(static_cast<std::int32_t>(e));
+        touched_[e] = 1;
+        ++below_floor_;
+        continue;
+      }
+    }
 
     const std::size_t q = ps.push_back_zero();
     ps.x[q] = px.wrap(ps.x[a] + wb * px.dx(ps.x[b], ps.x[a]));  // centre of mass of the donations
@@ -358,6 +384,8 @@ void ParticleAdaptivity::checkpoint(checkpoint::Archive& a) {
   a.io(generated_);
   a.io(merged_);
   a.io(dropped_);
+  a.io(rho0_);
+  a.io(below_floor_);
 }
 
 void ParticleAdaptivity::apply(Simulation& sim) {

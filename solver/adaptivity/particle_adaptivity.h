@@ -10,7 +10,9 @@
 //     still separates material;
 //  2. generation: an intact element whose longest edge exceeds
 //     generation_stretch × lattice spacing has that edge bisected (with the
-//     neighbour across it) by a new particle. The new particle takes its mass
+//     neighbour across it) by a new particle, unless the new particle or a
+//     donor would fall below min_mass_fraction × the lattice mass (then the
+//     element is dropped as fractured). The new particle takes its mass
 //     from the two edge end points, the share of each donor's mass being the
 //     share of its barycentric dual area that passes to the new vertex; it
 //     sits at the centre of mass of what it received, with the
@@ -57,13 +59,23 @@ struct AdaptivitySettings {
   // h/Δx of new and merged particles, h = ratio · sqrt(m/ρ); 0 = take each
   // layer's ratio from its initial particles (the scenario's h/Δx).
   double h_over_dx = 0.0;
+  // Generation makes no particle lighter than this × the layer's lattice
+  // mass ρ0Δx² (ρ0 r Δx² for a ring), and leaves no donor lighter: an edge
+  // that would need one is below the resolution, and its element leaves the
+  // mesh as fractured material does. Without it, material that keeps
+  // opening without fracturing (a ply whose matrix has failed but whose
+  // fibres hold) is refilled by particles made from made particles, each at
+  // most half the lighter donor, down to 1e-26 of the lattice mass, and the
+  // time step collapses (docs/adaptivity.md "The mass floor"). 0 = no floor.
+  double min_mass_fraction = 1e-3;
 
   // Throws AdaptivityParameterError naming the offending parameter.
   void validate() const;
 };
 
 // An invalid adaptivity parameter: `parameter()` is the field name
-// (interval, generation_stretch, merge_distance, max_particles, h_over_dx) so
+// (interval, generation_stretch, merge_distance, max_particles, h_over_dx,
+// min_mass_fraction) so
 // the input layer can point at the key in the file.
 class AdaptivityParameterError : public std::invalid_argument {
  public:
@@ -104,6 +116,9 @@ class ParticleAdaptivity final : public ParticleAdapter {
   std::uint64_t generated_count() const { return generated_; }
   std::uint64_t merged_count() const { return merged_; }      // particles removed by mergers
   std::uint64_t elements_dropped() const { return dropped_; } // by fracture, folding or loss
+  // Elements dropped because splitting them would have made a particle
+  // lighter than the mass floor (min_mass_fraction); not in elements_dropped().
+  std::uint64_t elements_below_mass_floor() const { return below_floor_; }
   bool cap_reached() const { return cap_reached_; }
 
   // Called after every single generation or merger with the particle set in a
@@ -125,6 +140,7 @@ class ParticleAdaptivity final : public ParticleAdapter {
   ElementMesh mesh_;
   std::vector<double> spacing_;      // per layer
   std::vector<double> h_ratio_;      // per layer
+  std::vector<double> rho0_;         // per layer, of its initial particles' material
   std::vector<std::int32_t> index_of_;  // id → particle index, -1 if absent
   std::vector<double> dual_area_;       // per particle index, during generation
   std::vector<std::int32_t> representative_;
@@ -134,7 +150,7 @@ class ParticleAdaptivity final : public ParticleAdapter {
   bool initialized_ = false;
   bool cap_reached_ = false;
   Symmetry symmetry_ = Symmetry::PlaneStrain;  // of the run, set by every apply
-  std::uint64_t generated_ = 0, merged_ = 0, dropped_ = 0;
+  std::uint64_t generated_ = 0, merged_ = 0, dropped_ = 0, below_floor_ = 0;
   std::function<void(AdaptEvent, const ParticleSet&)> hook_;
 };
 

@@ -370,6 +370,7 @@ void read_adaptivity(const YamlDocument& doc, const YAML::Node& a, PaperInput& i
                                            std::to_string(cap) + ")");
     as.max_particles = static_cast<std::size_t>(cap);
     as.h_over_dx = ar.quantity("h_over_dx", k::dimensionless, as.h_over_dx);
+    as.min_mass_fraction = ar.quantity("min_mass_fraction", k::dimensionless, as.min_mass_fraction);
     try {
       as.validate();
     } catch (const solver::AdaptivityParameterError& e) {

@@ -68,3 +68,4 @@ paper:
     merge_distance: 0.3            # merge same-layer particles closer than this × the spacing (< stretch / 2)
     max_particles: 4000000         # generation stops here, with a warning
     h_over_dx: 0                   # of new particles; 0: each layer's own
+    min_mass_fraction: 0.001       # no new particle (or donor) below this × the lattice mass rho0 dx^2

@@ -264,6 +264,59 @@ TEST(AdaptivityConservation, FracturedMaterialGetsNoNewParticles) {
   EXPECT_EQ(adapt.mesh().check(), "");
 }
 
+// The cascade seen in a fine wall run (docs/adaptivity.md "The mass floor"):
+// a layer that keeps opening without fracturing is refilled by particles
+// made from made particles, each at most half the lighter donor. Here the
+// plate is drawn out along y by 1.5 per check, twelve times, merger off.
+// Without a floor the lightest particle falls far below 1e-3 of the lattice
+// mass m0 = ρ0Δx²; with the default floor of 1e-3 none does, the refused
+// elements are counted, and mass, momentum and energy are still conserved.
+TEST(AdaptivityConservation, TheMassFloorStopsTheCascadeOfEverLighterParticles) {
+  const double m0 = 2785.0 * 1e-6;  // the lattice mass ρ0 Δx², kg/m
+  struct Outcome {
+    double lightest = 0;
+    std::uint64_t generated = 0, below_floor = 0;
+  };
+  auto draw_out = [&](double floor) {
+    BuiltScenario sc = plate();
+    ParticleSet& ps = sc.particles;
+    for (std::size_t i = 0; i < ps.size(); ++i) ps.vy[i] = 1000.0 * ps.y0[i] / 12e-3;
+    AdaptivitySettings s;
+    s.merger = false;
+    s.min_mass_fraction = floor;
+    ParticleAdaptivity adapt(s);
+    const Totals before = totals(ps);
+    double stretch = 1.0;
+    for (int pass = 0; pass < 12; ++pass) {
+      stretch *= 1.5;
+      for (std::size_t i = 0; i < ps.size(); ++i) ps.y[i] = ps.y0[i] * stretch;
+      adapt.apply(ps, sc.model);
+      EXPECT_EQ(adapt.mesh().check(), "");
+    }
+    const Totals after = totals(ps);
+    EXPECT_NEAR(after.m, before.m, 1e-12 * before.m);
+    EXPECT_NEAR(after.py, before.py, 1e-12 * before.p_scale);
+    EXPECT_NEAR(after.E, before.E, 1e-12 * before.E);
+    Outcome o;
+    o.lightest = *std::min_element(ps.mass.begin(), ps.mass.end());
+    o.generated = adapt.generated_count();
+    o.below_floor = adapt.elements_below_mass_floor();
+    return o;
+  };
+  const Outcome without = draw_out(0.0);
+  const Outcome with = draw_out(1e-3);
+  auto g = [](double v) { std::ostringstream o; o << v; return o.str(); };
+  RecordProperty("lightest_without_floor_over_m0", g(without.lightest / m0));
+  RecordProperty("lightest_with_floor_over_m0", g(with.lightest / m0));
+  RecordProperty("elements_below_floor", std::to_string(with.below_floor));
+  RecordProperty("generated_without_with", std::to_string(without.generated) + " " + std::to_string(with.generated));
+  EXPECT_LT(without.lightest, 1e-4 * m0);  // the cascade, unchecked
+  EXPECT_EQ(without.below_floor, 0u);
+  EXPECT_GE(with.lightest, 1e-3 * m0 * (1 - 1e-12));
+  EXPECT_GT(with.below_floor, 0u);
+  EXPECT_GT(with.generated, 1000u);  // generation still works above the floor
+}
+
 TEST(AdaptivityConservation, ParticleCapStopsGeneration) {
   BuiltScenario sc = plate();
   ParticleSet& ps = sc.particles;
@@ -304,6 +357,10 @@ TEST(AdaptivityConservation, InvalidParametersNameThemselves) {
   EXPECT_EQ(parameter_of(s), "max_particles");
   s = {}; s.h_over_dx = 3.0;
   EXPECT_EQ(parameter_of(s), "h_over_dx");
+  s = {}; s.min_mass_fraction = 0.2;
+  EXPECT_EQ(parameter_of(s), "min_mass_fraction");
+  s = {}; s.min_mass_fraction = -1e-3;
+  EXPECT_EQ(parameter_of(s), "min_mass_fraction");
   s = {}; s.interval = -3;
   EXPECT_THROW(ParticleAdaptivity{s}, std::invalid_argument);
 }

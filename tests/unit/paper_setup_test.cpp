@@ -664,7 +664,8 @@ TEST(PaperInput, AdaptivityKeysReachTheSettings) {
   EXPECT_EQ(defaults.adaptivity_settings.interval, 10);  // section 2.5, step 5: every 10 steps
   const auto in = paper_input({"adaptivity.interval=20", "adaptivity.generation_stretch=2.5",
                                "adaptivity.merge_distance=0.2", "adaptivity.max_particles=50000",
-                               "adaptivity.merger=false", "adaptivity.h_over_dx=1.3"});
+                               "adaptivity.merger=false", "adaptivity.h_over_dx=1.3",
+                               "adaptivity.min_mass_fraction=0.01"});
   const auto& s = in.adaptivity_settings;
   EXPECT_EQ(s.interval, 20);
   EXPECT_DOUBLE_EQ(s.generation_stretch, 2.5);
@@ -673,6 +674,10 @@ TEST(PaperInput, AdaptivityKeysReachTheSettings) {
   EXPECT_FALSE(s.merger);
   EXPECT_TRUE(s.generation);
   EXPECT_DOUBLE_EQ(s.h_over_dx, 1.3);
+  EXPECT_DOUBLE_EQ(s.min_mass_fraction, 0.01);
+  // The template's floor is the default: a tenth of the lightest particle
+  // default runs make (docs/adaptivity.md "The mass floor").
+  EXPECT_DOUBLE_EQ(defaults.adaptivity_settings.min_mass_fraction, 1e-3);
   EXPECT_FALSE(paper_input({"adaptivity.enabled=false"}).adaptivity);
   EXPECT_FALSE(paper_input({"adaptivity=false"}).adaptivity);  // the scalar form replaces the mapping
 }
@@ -689,6 +694,7 @@ TEST(PaperInput, AdaptivityThresholdsThatCannotWorkArePositioned) {
       {"adaptivity.interval=-3", "interval:", "`interval` must be a positive number of steps"},
       {"adaptivity.max_particles=-5", "max_particles:", "`max_particles` must be a positive"},
       {"adaptivity.h_over_dx=3", "h_over_dx: 0", "`h_over_dx` must be 0"},
+      {"adaptivity.min_mass_fraction=0.5", "min_mass_fraction:", "must lie in [0, 0.1]"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.set);
