@@ -337,6 +337,7 @@ void register_plan(CLI::App& app) {
       "plan", "Dry run of a study: its series, the most runs each search can take, an estimated cost. Writes nothing.");
   cmd->add_option("study", o->study_file, "Study file (YAML; docs/studies.md)")->required();
   add_common(cmd, *o);
+  add_reuse(cmd, *o);
   cmd->callback([o]() {
     const StudySpec spec = load_study(o->study_file);
     CostModel model = default_cost_model(spec.scenario_kind);
@@ -351,8 +352,17 @@ void register_plan(CLI::App& app) {
     }
     StudyRunOptions split = run_options(*o);
     split.quiet = true;
+    std::vector<SeriesPlan> plan = plan_study(spec, model);
+    if (fs::exists(o->db)) {
+      try {
+        db::Store store = db::Store::open(o->db, db::OpenMode::ReadOnly);
+        count_computed_runs(plan, spec, store, o->reuse, executor_code_version(split));
+      } catch (const db::Error& e) {
+        std::fprintf(stderr, "whipple: warning: %s; runs computed before are not counted\n", e.what());
+      }
+    }
     split = with_default_split(split, static_cast<int>(spec.series.size()), usable_cores(), nullptr);
-    print_plan(std::cout, spec, plan_study(spec, model), model, split.jobs, split.threads_per_job);
+    print_plan(std::cout, spec, plan, model, split.jobs, split.threads_per_job);
   });
 }
 

@@ -12,6 +12,7 @@
 
 #include "solver/checkpoint/run_checkpoint.h"
 #include "study/input/units.h"
+#include "study/search/run_driver.h"
 
 namespace whipple::study {
 
@@ -421,6 +422,23 @@ std::vector<SeriesPlan> plan_study(const StudySpec& study, const CostModel& mode
   return out;
 }
 
+void count_computed_runs(std::vector<SeriesPlan>& plan, const StudySpec& study, db::Store& store,
+                         const std::string& reuse, const std::string& code_version) {
+  for (std::size_t k = 0; k < plan.size() && k < study.series.size(); ++k) {
+    const SeriesSpec& s = study.series[k];
+    const std::vector<double> first =
+        s.sweep ? s.sweep_values : std::vector<double>{s.search.lo, s.search.hi};
+    int computed = 0;
+    for (double v : first) {
+      RunRequest q;
+      q.scenario = study.scenario;
+      q.overrides = run_overrides(s, v);
+      if (find_reusable(store, input_fingerprint(q), reuse, code_version)) ++computed;
+    }
+    plan[k].computed_runs = std::min(computed, plan[k].expected_runs);
+  }
+}
+
 void print_plan(std::ostream& out, const StudySpec& study, const std::vector<SeriesPlan>& plan,
                 const CostModel& model, int jobs, int threads_per_job) {
   out << "study " << study.name << " (" << study.file << ")\n"
@@ -433,18 +451,24 @@ void print_plan(std::ostream& out, const StudySpec& study, const std::vector<Ser
   std::snprintf(line, sizeof line, "  %-*s  %8s  %8s  %s\n", static_cast<int>(w), "series",
                 "expected", "at most", "search");
   out << line;
-  int expected = 0, most = 0;
+  int expected = 0, most = 0, computed = 0;
   double cost_expected = 0, cost_most = 0;
   for (const auto& p : plan) {
-    std::snprintf(line, sizeof line, "  %-*s  %8d  %8d  %s\n", static_cast<int>(w), p.key.c_str(),
-                  p.expected_runs, p.max_runs, p.description.c_str());
+    const std::string known =
+        p.computed_runs > 0 ? " (" + std::to_string(p.computed_runs) + " computed before)" : "";
+    std::snprintf(line, sizeof line, "  %-*s  %8d  %8d  %s%s\n", static_cast<int>(w), p.key.c_str(),
+                  p.expected_runs, p.max_runs, p.description.c_str(), known.c_str());
     out << line;
     expected += p.expected_runs;
     most += p.max_runs;
-    cost_expected += p.expected_runs * p.seconds_per_run;
-    cost_most += p.max_runs * p.seconds_per_run;
+    computed += p.computed_runs;
+    cost_expected += (p.expected_runs - p.computed_runs) * p.seconds_per_run;
+    cost_most += (p.max_runs - p.computed_runs) * p.seconds_per_run;
   }
-  out << "\n  runs: " << expected << " expected, at most " << most << "\n";
+  out << "\n  runs: " << expected << " expected, at most " << most;
+  if (computed > 0)
+    out << "; " << computed << " of them computed before (their results are reused, at no cost)";
+  out << "\n";
   out << "  cost per run (one core):";
   for (const auto& [res, s] : model.seconds_per_run) {
     const auto m = model.measured_runs.find(res);

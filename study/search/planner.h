@@ -106,8 +106,16 @@ struct SeriesPlan {
   int expected_runs = 0;    // when the first bracket straddles the limit
   int max_runs = 0;         // the worst case, widening included
   double seconds_per_run = 0;
+  int computed_runs = 0;    // of its first runs, those the store already has (reused at no cost)
 };
 std::vector<SeriesPlan> plan_study(const StudySpec& study, const CostModel& model);
+// Counts, for each series, its first runs (the bracket ends of a search,
+// every value of a sweep) that a store already holds: a completed run with
+// the same input fingerprint whose result is still on disk, under the
+// `reuse` rule for `code_version` (docs/studies.md "Runs already computed").
+// A guided search that starts inside its bracket is counted at its ends.
+void count_computed_runs(std::vector<SeriesPlan>& plan, const StudySpec& study, db::Store& store,
+                         const std::string& reuse, const std::string& code_version);
 void print_plan(std::ostream& out, const StudySpec& study, const std::vector<SeriesPlan>& plan,
                 const CostModel& model, int jobs, int threads_per_job);
 

@@ -41,6 +41,19 @@ bool identifies_code(const std::string& version) {
          version.find("unknown") == std::string::npos;
 }
 
+std::optional<db::RunRecord> find_reusable(db::Store& store, const std::string& fingerprint,
+                                           const std::string& reuse, const std::string& code_version,
+                                           std::int64_t self) {
+  if (fingerprint.empty() || reuse == "off") return std::nullopt;
+  if (reuse == "same-version" && !identifies_code(code_version)) return std::nullopt;
+  const std::string version = reuse == "same-version" ? code_version : "";
+  for (const auto& r : store.completed_runs_with_fingerprint(fingerprint, version)) {
+    std::error_code ec;
+    if (r.id != self && !r.result_path.empty() && fs::exists(r.result_path, ec)) return r;
+  }
+  return std::nullopt;
+}
+
 std::string input_fingerprint(const RunRequest& r) {
   try {
     return scenario_fingerprint(load_scenario(r.scenario, r.overrides));
@@ -196,14 +209,7 @@ class Driver {
   // A completed run with these inputs, and this code version unless any
   // version will do, whose result file is still there; or none.
   std::optional<db::RunRecord> reusable(const std::string& fingerprint, std::int64_t self) {
-    if (fingerprint.empty() || s_.reuse == "off") return std::nullopt;
-    if (s_.reuse == "same-version" && !identifies_code(s_.code_version)) return std::nullopt;
-    const std::string version = s_.reuse == "same-version" ? s_.code_version : "";
-    for (const auto& r : store_.completed_runs_with_fingerprint(fingerprint, version)) {
-      std::error_code ec;
-      if (r.id != self && !r.result_path.empty() && fs::exists(r.result_path, ec)) return r;
-    }
-    return std::nullopt;
+    return find_reusable(store_, fingerprint, s_.reuse, s_.code_version, self);
   }
 
   // Recorded as running before it starts: if this process dies in between,

@@ -10,6 +10,7 @@
 // finished run.
 #include <cstdint>
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -76,6 +77,15 @@ std::string self_binary();
 // from a tree with uncommitted changes ("-dirty"), which names none. Only
 // such a version's results are reused under "same-version".
 bool identifies_code(const std::string& version);
+
+// A completed run of the store with this fingerprint whose result file is
+// still there, other than run `self`; of `code_version` under `reuse`
+// "same-version" (none when that version names no code), of any version
+// under "any-version", none under "off" (docs/studies.md "Runs already
+// computed").
+std::optional<db::RunRecord> find_reusable(db::Store& store, const std::string& fingerprint,
+                                           const std::string& reuse, const std::string& code_version,
+                                           std::int64_t self = -1);
 
 // The fingerprint of the inputs a request runs (scenario_fingerprint of its
 // scenario with its options), or "" when they do not load (the run then

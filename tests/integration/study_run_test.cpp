@@ -503,6 +503,19 @@ TEST(StudyRun, ARunWhoseInputsWereComputedBeforeTakesThatResult) {
   ASSERT_GT(runs, 4.0);
   const std::vector<double> limits = thresholds("first");
 
+  // `plan` counts what would be reused: of the study's first runs, both
+  // bracket ends of each series (2 and 4 km/s; 1.4 and 4 mm) are in the
+  // store, so 4 runs cost nothing. The fake executor's runs are of version
+  // "fake", which only any-version accepts from this binary.
+  {
+    const Result plan = cli(s, {"plan", study("again", ""), "--db", s.db(), "--reuse", "any-version"}, kFastEnv);
+    EXPECT_EQ(plan.status, 0) << plan.err;
+    EXPECT_NE(plan.out.find("; 4 of them computed before"), std::string::npos) << plan.out;
+    EXPECT_NE(plan.out.find("(2 computed before)"), std::string::npos) << plan.out;
+    const Result same = cli(s, {"plan", study("again", ""), "--db", s.db()}, kFastEnv);
+    EXPECT_EQ(same.out.find("computed before"), std::string::npos) << same.out;
+  }
+
   // The same series again in another study: every run reused, the same limits.
   run("again", "same-version");
   EXPECT_EQ(count("again", "1"), runs);
