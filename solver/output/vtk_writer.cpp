@@ -33,6 +33,13 @@ struct AppendedArray {
 
 }  // namespace
 
+double von_mises_stress(double sxx, double syy, double szz, double sxy) {
+  const double m = (sxx + syy + szz) / 3.0;  // zero for a metal's deviatoric s
+  const double dxx = sxx - m, dyy = syy - m, dzz = szz - m;
+  const double J2 = 0.5 * (dxx * dxx + dyy * dyy + dzz * dzz) + sxy * sxy;
+  return std::sqrt(3.0 * J2);
+}
+
 void write_vtu(const std::filesystem::path& file, const ParticleSet& ps, double time) {
   const std::size_t n = ps.size();
   std::vector<double> points(3 * n), velocity(3 * n), von_mises(n), stress(6 * n);
@@ -45,9 +52,7 @@ void write_vtu(const std::filesystem::path& file, const ParticleSet& ps, double 
     velocity[3 * i] = ps.vx[i];
     velocity[3 * i + 1] = ps.vy[i];
     velocity[3 * i + 2] = 0.0;
-    const double J2 = 0.5 * (ps.sxx[i] * ps.sxx[i] + ps.syy[i] * ps.syy[i] + ps.szz[i] * ps.szz[i]) +
-                      ps.sxy[i] * ps.sxy[i];
-    von_mises[i] = std::sqrt(3.0 * J2);
+    von_mises[i] = von_mises_stress(ps.sxx[i], ps.syy[i], ps.szz[i], ps.sxy[i]);
     // Total Cauchy stress σ = s − P δ (eq. 7), VTK's symmetric order XX YY ZZ XY YZ XZ.
     stress[6 * i] = ps.sxx[i] - ps.p[i];
     stress[6 * i + 1] = ps.syy[i] - ps.p[i];

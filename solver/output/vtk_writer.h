@@ -43,10 +43,17 @@ class VtkWriter : public StepObserver {
   std::vector<double> times_;
 };
 
+// The von Mises stress sqrt(3 J2) of the total stress σ = s − Pδ from a
+// particle's stored stress s (with s_zz). J2 is taken of the deviator of s,
+// which is that of σ: for a metal s is already the deviator, for a lamina
+// the stored stress is σ + Pδ (docs/materials.md) and carries a trace.
+double von_mises_stress(double sxx, double syy, double szz, double sxy);
+
 // Writes one particle state as a .vtu file (atomically: temporary + rename).
-// Point data: density, pressure, velocity (vector), von_mises (sqrt(3 J2)
-// with s_zz), plastic_strain, damage, temperature, mass, smoothing_length,
-// body, material, layer, flags, id.
+// Point data: density, pressure, velocity (vector), von_mises
+// (von_mises_stress), stress (total, six components), plastic_strain,
+// damage, temperature, mass, smoothing_length, body, material, layer,
+// flags, id.
 void write_vtu(const std::filesystem::path& file, const ParticleSet& ps, double time);
 
 }  // namespace whipple::solver::output

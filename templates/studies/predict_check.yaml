@@ -1,0 +1,50 @@
+# How well a wall's limit, found once, predicts other threats' verdicts from
+# their debris-only runs alone (`whipple predict`, docs/studies.md
+# "Predicting from debris-only runs"). Two walls of the calibrated laminate
+# at 16 mm, Type 1 and Type 3-A, each with a velocity threshold search; ten
+# threats (V, m' and H_d varied about Case A's) run debris only and on both
+# walls, so that every prediction is scored against a full run. Coarse: 2
+# searches of about 8 runs and 30 sweep runs, 20 of them with a wall.
+study:
+  name: predict-check
+  description: whipple predict scored on 10 threats and 2 walls (Type 1 and 3-A, 16 mm, calibrated), coarse
+  scenario: ../paper/wall.yaml
+  resolution: coarse
+  sp_counts_as_failure: false
+  max_attempts: 3
+  set: {wall.laminate: gr_ep_calibrated}
+  series:
+    - name: limit
+      wall_type: [1, 3-A]
+      wall_thickness: 16 mm
+      projectile_mass: 0.11 g/cm
+      shield_thickness: 1.4 mm
+      search:
+        variable: velocity
+        bracket: [2.0 km/s, 5.0 km/s]
+        tolerance: 0.1 km/s
+        bounds: [1.0 km/s, 8.0 km/s]
+    - name: threats-v
+      wall_type: [none, 1, 3-A]
+      wall_thickness: 16 mm
+      projectile_mass: 0.11 g/cm
+      shield_thickness: 1.4 mm
+      sweep:
+        variable: velocity
+        values: [2.5 km/s, 3.0 km/s, 3.5 km/s, 4.0 km/s, 4.5 km/s]
+    - name: threats-m
+      wall_type: [none, 1, 3-A]
+      wall_thickness: 16 mm
+      velocity: 3.5 km/s
+      shield_thickness: 1.4 mm
+      sweep:
+        variable: projectile_mass
+        values: [0.07 g/cm, 0.15 g/cm]
+    - name: threats-hd
+      wall_type: [none, 1, 3-A]
+      wall_thickness: 16 mm
+      velocity: 3.5 km/s
+      projectile_mass: 0.11 g/cm
+      sweep:
+        variable: shield_thickness
+        values: [1.0 mm, 2.0 mm, 2.8 mm]
