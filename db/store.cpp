@@ -682,13 +682,15 @@ Table Store::query(const std::string& sql, const std::vector<Cell>& params) {
   return t;
 }
 
-std::vector<std::tuple<std::string, double, int>> Store::wall_seconds_by_resolution(bool paper_kind) {
+std::vector<std::tuple<std::string, double, int>> Store::wall_seconds_by_resolution(CostClass cost_class) {
   const std::string preset =
       schema_ >= 3 ? "CASE r.check_resolution WHEN '' THEN se.resolution ELSE r.check_resolution END"
                    : "se.resolution";
   Stmt q(db_, "SELECT " + preset + " AS preset, avg(r.wall_seconds), count(*) FROM runs r JOIN series se ON "
                   "se.id = r.series_id WHERE r.state = 'completed' AND r.wall_seconds IS NOT NULL AND " +
-                  std::string(paper_kind ? "se.wall_type <> ''" : "se.wall_type = ''") +
+                  std::string(cost_class == CostClass::PaperWall    ? "se.wall_type NOT IN ('', 'none')"
+                              : cost_class == CostClass::DebrisOnly ? "se.wall_type = 'none'"
+                                                                    : "se.wall_type = ''") +
                   " GROUP BY preset ORDER BY preset");
   std::vector<std::tuple<std::string, double, int>> out;
   while (q.step()) out.emplace_back(q.text(0), q.real(1), q.i32(2));

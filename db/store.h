@@ -199,12 +199,15 @@ class Store {
   std::vector<RunRecord> running_runs(std::int64_t study_id, RunKind kind = RunKind::Search);
   void cancel_run(std::int64_t run_id);   // a pending run no longer needed
 
+  // Which runs a cost figure is of: paper-kind series with a wall, paper-kind
+  // series without one (`wall_type: none`: debris only, about a tenth of the
+  // cost), or the others (`whipple:` studies, whose shots cost differently).
+  enum class CostClass { PaperWall, DebrisOnly, Whipple };
   // Mean wall time and count of completed runs per resolution preset (a
-  // check run counts at its own preset), for the cost estimate of `whipple plan`:
-  // of the paper kind's series (those with a wall type), or with
-  // `paper_kind` false of the others (`whipple:` studies, whose shots cost
-  // differently).
-  std::vector<std::tuple<std::string, double, int>> wall_seconds_by_resolution(bool paper_kind = true);
+  // check run counts at its own preset) of one cost class, for the cost
+  // estimate of `whipple plan`.
+  std::vector<std::tuple<std::string, double, int>> wall_seconds_by_resolution(
+      CostClass cost_class = CostClass::PaperWall);
 
   // --- read-only SQL for status and query ---
   // One of the views (series_view, runs_view, limits_view, checks_view) filtered by

@@ -389,9 +389,16 @@ CostModel default_cost_model(const std::string& scenario_kind) {
 }
 
 void calibrate_from_store(CostModel& model, db::Store& store) {
-  for (const auto& [res, mean, n] : store.wall_seconds_by_resolution(model.kind != "whipple")) {
+  using Class = db::Store::CostClass;
+  for (const auto& [res, mean, n] :
+       store.wall_seconds_by_resolution(model.kind == "whipple" ? Class::Whipple : Class::PaperWall)) {
     model.seconds_per_run[res] = mean;
     model.measured_runs[res] = n;
+  }
+  if (model.kind == "whipple") return;
+  for (const auto& [res, mean, n] : store.wall_seconds_by_resolution(Class::DebrisOnly)) {
+    model.debris_seconds_per_run[res] = mean;
+    model.debris_measured_runs[res] = n;
   }
 }
 
@@ -400,8 +407,11 @@ std::vector<SeriesPlan> plan_study(const StudySpec& study, const CostModel& mode
   for (const auto& s : study.series) {
     SeriesPlan p;
     p.key = s.key;
-    const auto it = model.seconds_per_run.find(s.resolution);
-    p.seconds_per_run = it == model.seconds_per_run.end() ? 0 : it->second;
+    const bool debris_only = model.kind != "whipple" && s.debris_only();
+    const auto& costs = debris_only ? model.debris_seconds_per_run : model.seconds_per_run;
+    const auto it = costs.find(s.resolution);
+    p.seconds_per_run = it == costs.end() ? 0 : it->second;
+    p.debris_only = debris_only;
     if (s.sweep) {
       p.expected_runs = p.max_runs = static_cast<int>(s.sweep_values.size());
       p.description = "sweep " + s.variable.name + " over " +
@@ -469,14 +479,20 @@ void print_plan(std::ostream& out, const StudySpec& study, const std::vector<Ser
   if (computed > 0)
     out << "; " << computed << " of them computed before (their results are reused, at no cost)";
   out << "\n";
-  out << "  cost per run (one core):";
-  for (const auto& [res, s] : model.seconds_per_run) {
-    const auto m = model.measured_runs.find(res);
-    out << "  " << res << " " << format_duration(s)
-        << (m != model.measured_runs.end() ? " (mean of " + std::to_string(m->second) + " stored runs)"
-                                           : " (default estimate)");
-  }
-  out << "\n";
+  auto costs = [&](const char* what, const std::map<std::string, double>& seconds,
+                   const std::map<std::string, int>& measured) {
+    out << "  cost per run" << what << " (one core):";
+    for (const auto& [res, sec] : seconds) {
+      const auto m = measured.find(res);
+      out << "  " << res << " " << format_duration(sec)
+          << (m != measured.end() ? " (mean of " + std::to_string(m->second) + " stored runs)"
+                                  : " (default estimate)");
+    }
+    out << "\n";
+  };
+  costs("", model.seconds_per_run, model.measured_runs);
+  if (std::any_of(plan.begin(), plan.end(), [](const SeriesPlan& p) { return p.debris_only; }))
+    costs(", debris only", model.debris_seconds_per_run, model.debris_measured_runs);
   // A run on M threads is taken as M times faster (an upper bound on speed).
   const double speed = std::max(1, threads_per_job);
   out << "  estimated cost: " << format_duration(cost_expected) << " of CPU expected, at most "

@@ -87,13 +87,20 @@ void apply_progress(db::SeriesRecord& r, const SeriesProgress& p);
 // laminate calibration (Type 1, 16 mm: 1557-3426 s, mean 2337 s,
 // docs/materials.md "Strength scale"); coarse, the middle of its coarse runs
 // (190-420 s); fine, 77 CPU s per simulated µs once the wall wakes
-// (docs/performance.md) over about 300 µs. Whipple kind: the measured shots
-// of the JSC validation study (docs/whipple.md "Measured").
+// (docs/performance.md) over about 300 µs. Debris-only series of the paper
+// kind (`wall_type: none`): the 4 km/s shot at coarse, 17 CPU s to its end
+// at 177 µs, the others scaled by 9.4 per halving as the wall runs. Whipple
+// kind: the measured shots of the JSC validation study (docs/whipple.md
+// "Measured").
 struct CostModel {
   std::string kind = "paper";  // the study's scenario kind; only `whipple` series have no wall type
   std::map<std::string, double> seconds_per_run = {
       {"coarse", 300.0}, {"default", 2340.0}, {"fine", 24000.0}};
   std::map<std::string, int> measured_runs;  // how many stored runs each figure came from
+  // Debris-only series of the paper kind.
+  std::map<std::string, double> debris_seconds_per_run = {
+      {"coarse", 20.0}, {"default", 160.0}, {"fine", 1500.0}};
+  std::map<std::string, int> debris_measured_runs;
 };
 CostModel default_cost_model(const std::string& scenario_kind);
 // Updates the model from the wall times of completed runs in a database, of
@@ -107,6 +114,7 @@ struct SeriesPlan {
   int max_runs = 0;         // the worst case, widening included
   double seconds_per_run = 0;
   int computed_runs = 0;    // of its first runs, those the store already has (reused at no cost)
+  bool debris_only = false; // `wall_type: none`: costed as a debris-only run
 };
 std::vector<SeriesPlan> plan_study(const StudySpec& study, const CostModel& model);
 // Counts, for each series, its first runs (the bracket ends of a search,

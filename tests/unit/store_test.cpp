@@ -264,9 +264,31 @@ TEST(Store, CheckRunsLiveBesideTheSeriesRunsAtTheSameValue) {
   EXPECT_DOUBLE_EQ(std::get<1>(by[0]), 10.0);
   EXPECT_EQ(std::get<0>(by[1]), "default");
   EXPECT_DOUBLE_EQ(std::get<1>(by[1]), 40.0);
-  // A paper-kind series (it has a wall type) says nothing of what a
-  // `whipple:` shot costs.
-  EXPECT_TRUE(s.wall_seconds_by_resolution(false).empty());
+  // A paper-kind series with a wall says nothing of what a `whipple:` shot
+  // or a debris-only run costs.
+  EXPECT_TRUE(s.wall_seconds_by_resolution(Store::CostClass::Whipple).empty());
+  EXPECT_TRUE(s.wall_seconds_by_resolution(Store::CostClass::DebrisOnly).empty());
+  // A debris-only series (`wall_type: none`) is costed on its own: its run
+  // moves neither the wall runs' mean nor the whipple kind's.
+  SeriesRecord debris;
+  debris.study_id = study;
+  debris.key = "debris";
+  debris.kind = "sweep";
+  debris.wall_type = "none";
+  debris.variable = "velocity";
+  debris.resolution = "coarse";
+  debris.inputs_json = "{}";
+  const std::int64_t d = s.ensure_series(debris);
+  const RunRecord shot = s.start_run(d, 4000.0, "/d", "h", "", "t", "abc", "c");
+  ok.wall_seconds = 17.0;
+  s.finish_run(shot.id, ok, 3);
+  const auto only = s.wall_seconds_by_resolution(Store::CostClass::DebrisOnly);
+  ASSERT_EQ(only.size(), 1u);
+  EXPECT_EQ(std::get<0>(only[0]), "coarse");
+  EXPECT_DOUBLE_EQ(std::get<1>(only[0]), 17.0);
+  EXPECT_EQ(std::get<2>(only[0]), 1);
+  EXPECT_DOUBLE_EQ(std::get<1>(s.wall_seconds_by_resolution()[0]), 10.0);
+  EXPECT_TRUE(s.wall_seconds_by_resolution(Store::CostClass::Whipple).empty());
 }
 
 TEST(Store, RefusesANewerSchema) {
