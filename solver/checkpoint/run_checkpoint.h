@@ -26,8 +26,9 @@
 
 namespace whipple::solver::checkpoint {
 
-// Bumped whenever the layout of any section changes.
-inline constexpr std::uint32_t kFormatVersion = 1;
+// Bumped whenever the layout of any section changes. 2: the adaptivity
+// section carries the layers' ρ0 and the mass floor's count.
+inline constexpr std::uint32_t kFormatVersion = 2;
 inline constexpr const char* kFileName = "checkpoint.bin";
 
 struct CheckpointHeader {

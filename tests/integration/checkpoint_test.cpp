@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "solver/checkpoint/archive.h"
+#include "solver/checkpoint/run_checkpoint.h"
 #include "study/executors/executor.h"
 #include "support/cli.h"
 #include "support/files.h"
@@ -253,7 +254,7 @@ TEST_F(Checkpoint, DamagedForeignOrMissingCheckpointsAreRefusedWithExitStatus2) 
     const std::size_t format_at = payload + 8 + std::strlen("whipple checkpoint");
     std::uint32_t format = 0;
     std::memcpy(&format, v.data() + format_at, 4);
-    ASSERT_EQ(format, 1u);
+    ASSERT_EQ(format, whipple::solver::checkpoint::kFormatVersion);  // the field is where we think
     format = 99;
     std::memcpy(v.data() + format_at, &format, 4);
     std::uint64_t len = 0;
