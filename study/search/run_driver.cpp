@@ -212,6 +212,22 @@ class Driver {
     return find_reusable(store_, fingerprint, s_.reuse, s_.code_version, self);
   }
 
+  // Whether item i's run at v would take an earlier result now. Its
+  // fingerprint is computed once per drive (the inputs do not change), the
+  // store asked each time (a run of this drive may have just computed them).
+  bool would_reuse(std::size_t i, double v) {
+    if (s_.reuse == "off") return false;
+    const auto key = std::make_pair(i, v);
+    auto f = fingerprints_.find(key);
+    if (f == fingerprints_.end()) {
+      db::RunRecord probe;
+      probe.value = v;
+      probe.run_dir = run_dir_for(s_.root, plan_.items[i], v);
+      f = fingerprints_.emplace(key, input_fingerprint(plan_.request(i, probe))).first;
+    }
+    return reusable(f->second, -1).has_value();
+  }
+
   // Recorded as running before it starts: if this process dies in between,
   // the next drive finds it "running" and runs it again (or, on a cluster,
   // finds its job by the run id in the job's comment). A run whose inputs
@@ -254,15 +270,18 @@ class Driver {
   // What the items want, while there are free slots: all of this pass's
   // runs at once. True when a run took an earlier result (its item then
   // wants new values).
+  // A run that takes an earlier result needs no slot, so those are started
+  // even when every slot is taken: a series whose runs were all computed
+  // before does not wait behind another series' long runs.
   bool dispatch() {
     batch_.clear();
     batch_info_.clear();
     bool reused = false;
-    for (std::size_t i = 0; i < plan_.items.size() && free_slot(); ++i) {
+    for (std::size_t i = 0; i < plan_.items.size(); ++i) {
       if (plan_.items[i].terminal) continue;
       for (double v : plan_.items[i].wanted) {
-        if (!free_slot()) break;
-        if (!in_flight(i, v)) reused |= start(i, v);
+        if (in_flight(i, v)) continue;
+        if (free_slot() || would_reuse(i, v)) reused |= start(i, v);
       }
     }
     if (!batch_.empty()) submit();
@@ -375,6 +394,7 @@ class Driver {
   std::ostream& out_;
   std::map<std::int64_t, InFlight> inflight_;
   std::vector<RunRequest> batch_;
+  std::map<std::pair<std::size_t, double>, std::string> fingerprints_;  // would_reuse's
   std::vector<InFlight> batch_info_;
   int completed_ = 0, failed_ = 0, timed_runs_ = 0, reused_ = 0;
   double run_seconds_ = 0;

@@ -443,6 +443,50 @@ TEST(StudyRun, BadStudyFilesExitTwoAndLeaveTheDatabaseByteIdentical) {
 // and Case C takes its result. Bisection, so that each study asks for the
 // same values whatever the store already holds (the guided search learns
 // from other studies' series on the same wall).
+// A run that takes an earlier result needs no slot. With one job, series b
+// (nothing to reuse) comes first and takes the slot; series a, whose runs
+// were all computed by another study, must complete while b's first run is
+// in flight, not after b has converged.
+TEST(StudyRun, RunsComputedBeforeDoNotWaitForAFreeSlot) {
+  Scratch s("reuse-slot");
+  const std::string scenario = (fs::path(WHIPPLE_TEST_SOURCE_DIR) / "templates" / "paper" / "wall.yaml").string();
+  auto series = [](const std::string& name, const std::string& thickness) {
+    return "    - name: " + name + "\n      wall_type: 1\n      wall_thickness: " + thickness +
+           "\n      projectile_mass: 0.11 g/cm\n      shield_thickness: 1.4 mm\n"
+           "      search: {variable: velocity, bracket: [2.0 km/s, 4.0 km/s], tolerance: 0.1 km/s}\n";
+  };
+  auto study = [&](const std::string& name, const std::string& body) {
+    const fs::path f = s.dir / (name + ".yaml");
+    std::ofstream(f) << "study:\n  name: " << name << "\n  scenario: " << scenario
+                     << "\n  resolution: coarse\n  search_method: bisection\n  series:\n" << body;
+    return f.string();
+  };
+  for (const auto& [name, body] : {std::pair<std::string, std::string>{"first", series("a", "16 mm")},
+                                   {"second", series("b", "8 mm") + series("a", "16 mm")}}) {
+    const Result r = cli(s, {"run", study(name, body), "--db", s.db(), "--executor", "fake", "--jobs", "1"}, kFastEnv);
+    ASSERT_EQ(r.status, 0) << name << ": " << r.err;
+  }
+  Store st = Store::open(s.db(), OpenMode::ReadOnly);
+  const auto runs = st.query(
+      "SELECT r.id, substr(se.key, 1, 1), r.reused_from IS NOT NULL FROM runs r JOIN series se ON se.id = "
+      "r.series_id JOIN studies stu ON stu.id = se.study_id WHERE stu.name = 'second' ORDER BY r.id");
+  std::vector<double> a_ids, b_ids;
+  for (const auto& row : runs.rows) {
+    if (str(row[1]) == "a") {
+      EXPECT_EQ(num(row[2]), 1.0);  // every run of a was computed before
+      a_ids.push_back(num(row[0]));
+    } else {
+      EXPECT_EQ(num(row[2]), 0.0);
+      b_ids.push_back(num(row[0]));
+    }
+  }
+  ASSERT_GT(a_ids.size(), 4u);
+  ASSERT_GT(b_ids.size(), 2u);
+  // b's first run, then all of a's, then b's second.
+  EXPECT_LT(b_ids[0], a_ids.front());
+  EXPECT_LT(a_ids.back(), b_ids[1]);
+}
+
 TEST(StudyRun, ARunWhoseInputsWereComputedBeforeTakesThatResult) {
   Scratch s("reuse");
   const std::string scenario = (fs::path(WHIPPLE_TEST_SOURCE_DIR) / "templates" / "paper" / "wall.yaml").string();
