@@ -209,12 +209,12 @@ void ParticleAdaptivity::generate(ParticleSet& ps, const Model& model, const Per
     const double dma = share, dmb = share;
     const double M = dma + dmb;
     const double wa = dma / M, wb = dmb / M;
+    const double xq = px.wrap(ps.x[a] + wb * px.dx(ps.x[b], ps.x[a]));  // centre of mass of the donations
     // The mass floor: the new particle and what each donor keeps, as areas at
     // ρ0 (m/ρ0, or m/(ρ0 r) for a ring), against min_mass_fraction · Δx².
     if (settings_.min_mass_fraction > 0) {
       const auto l = static_cast<std::size_t>(t.layer);
       const double floor_area = settings_.min_mass_fraction * spacing_[l] * spacing_[l];
-      const double xq = ps.x[a] + wb * px.dx(ps.x[b], ps.x[a]);
       const double hq = std::min(ps.h[a], ps.h[b]);
       auto below = [&](double m, double x, double h) {
         return particle_area(symmetry_, m, rho0_[l], x, h) < floor_area;
@@ -229,7 +229,7 @@ void ParticleAdaptivity::generate(ParticleSet& ps, const Model& model, const Per
     }
 
     const std::size_t q = ps.push_back_zero();
-    ps.x[q] = px.wrap(ps.x[a] + wb * px.dx(ps.x[b], ps.x[a]));  // centre of mass of the donations
+    ps.x[q] = xq;
     ps.y[q] = ps.y[a] + wb * (ps.y[b] - ps.y[a]);
     ps.vx[q] = wa * ps.vx[a] + wb * ps.vx[b];                    // momentum conserved
     ps.vy[q] = wa * ps.vy[a] + wb * ps.vy[b];

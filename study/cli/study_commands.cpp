@@ -341,26 +341,25 @@ void register_plan(CLI::App& app) {
   cmd->callback([o]() {
     const StudySpec spec = load_study(o->study_file);
     CostModel model = default_cost_model(spec.scenario_kind);
-    // Past runs of studies of the same kind calibrate the estimate; read only, and only if the file exists.
-    if (fs::exists(o->db)) {
-      try {
-        db::Store store = db::Store::open(o->db, db::OpenMode::ReadOnly);
-        calibrate_from_store(model, store);
-      } catch (const db::Error& e) {
-        std::fprintf(stderr, "whipple: warning: %s; using default cost estimates\n", e.what());
-      }
-    }
     StudyRunOptions split = run_options(*o);
     split.quiet = true;
-    std::vector<SeriesPlan> plan = plan_study(spec, model);
-    if (fs::exists(o->db)) {
-      try {
+    // Past runs of studies of the same kind calibrate the estimate, and runs
+    // already computed cost nothing; read only, and only if the file exists.
+    std::vector<SeriesPlan> plan;
+    try {
+      if (fs::exists(o->db)) {
         db::Store store = db::Store::open(o->db, db::OpenMode::ReadOnly);
+        calibrate_from_store(model, store);
+        plan = plan_study(spec, model);
         count_computed_runs(plan, spec, store, o->reuse, executor_code_version(split));
-      } catch (const db::Error& e) {
-        std::fprintf(stderr, "whipple: warning: %s; runs computed before are not counted\n", e.what());
       }
+    } catch (const db::Error& e) {
+      std::fprintf(stderr, "whipple: warning: %s; using default cost estimates, runs computed before not counted\n",
+                   e.what());
+      model = default_cost_model(spec.scenario_kind);
+      plan.clear();
     }
+    if (plan.empty()) plan = plan_study(spec, model);
     split = with_default_split(split, static_cast<int>(spec.series.size()), usable_cores(), nullptr);
     print_plan(std::cout, spec, plan, model, split.jobs, split.threads_per_job);
   });

@@ -212,20 +212,23 @@ class Driver {
     return find_reusable(store_, fingerprint, s_.reuse, s_.code_version, self);
   }
 
-  // Whether item i's run at v would take an earlier result now. Its
-  // fingerprint is computed once per drive (the inputs do not change), the
-  // store asked each time (a run of this drive may have just computed them).
-  bool would_reuse(std::size_t i, double v) {
-    if (s_.reuse == "off") return false;
+  // The fingerprint of item i's run at v, computed once per drive: it
+  // depends on the scenario and the run's options only, which do not change.
+  const std::string& fingerprint_of(std::size_t i, double v) {
     const auto key = std::make_pair(i, v);
     auto f = fingerprints_.find(key);
     if (f == fingerprints_.end()) {
       db::RunRecord probe;
       probe.value = v;
-      probe.run_dir = run_dir_for(s_.root, plan_.items[i], v);
       f = fingerprints_.emplace(key, input_fingerprint(plan_.request(i, probe))).first;
     }
-    return reusable(f->second, -1).has_value();
+    return f->second;
+  }
+
+  // Whether item i's run at v would take an earlier result now (the store is
+  // asked each time: a run of this drive may have just computed it).
+  bool would_reuse(std::size_t i, double v) {
+    return s_.reuse != "off" && reusable(fingerprint_of(i, v), -1).has_value();
   }
 
   // Recorded as running before it starts: if this process dies in between,
@@ -246,7 +249,7 @@ class Driver {
                          exec_.describe(plan_.request(i, probe)), it.check_resolution);
     if (run.state != "running") return false;  // completed or failed meanwhile: refresh sees it
     RunRequest request = plan_.request(i, run);
-    const std::string fingerprint = input_fingerprint(request);
+    const std::string fingerprint = fingerprint_of(i, v);
     if (!fingerprint.empty()) store_.set_fingerprint(run.id, fingerprint);
     if (const auto source = reusable(fingerprint, run.id)) {
       const std::int64_t origin = store_.finish_as_reused(run.id, *source);
@@ -268,11 +271,10 @@ class Driver {
   bool free_slot() const { return exec_.in_flight() + static_cast<int>(batch_.size()) < exec_.slots(); }
 
   // What the items want, while there are free slots: all of this pass's
-  // runs at once. True when a run took an earlier result (its item then
-  // wants new values).
-  // A run that takes an earlier result needs no slot, so those are started
-  // even when every slot is taken: a series whose runs were all computed
-  // before does not wait behind another series' long runs.
+  // runs at once. A run that takes an earlier result needs no slot, so those
+  // are started even when every slot is taken: a series whose runs were all
+  // computed before does not wait behind another series' long runs. True
+  // when a run took an earlier result (its item then wants new values).
   bool dispatch() {
     batch_.clear();
     batch_info_.clear();
@@ -394,7 +396,7 @@ class Driver {
   std::ostream& out_;
   std::map<std::int64_t, InFlight> inflight_;
   std::vector<RunRequest> batch_;
-  std::map<std::pair<std::size_t, double>, std::string> fingerprints_;  // would_reuse's
+  std::map<std::pair<std::size_t, double>, std::string> fingerprints_;  // fingerprint_of's
   std::vector<InFlight> batch_info_;
   int completed_ = 0, failed_ = 0, timed_runs_ = 0, reused_ = 0;
   double run_seconds_ = 0;

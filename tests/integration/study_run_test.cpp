@@ -435,14 +435,6 @@ TEST(StudyRun, BadStudyFilesExitTwoAndLeaveTheDatabaseByteIdentical) {
   EXPECT_EQ(fs::exists(s.db() + ".lock"), lock_before);
 }
 
-// A run whose inputs were computed before takes that result instead of
-// running (docs/studies.md "Runs already computed"). The studies name the
-// paper's wall scenario, so each run's inputs load and have a fingerprint;
-// the testing executor never reads them. Case C's first run (4 km/s,
-// 0.11 g/cm, 1.4 mm) is Case A's 4 km/s run: with one job Case A ends first
-// and Case C takes its result. Bisection, so that each study asks for the
-// same values whatever the store already holds (the guided search learns
-// from other studies' series on the same wall).
 // A run that takes an earlier result needs no slot. With one job, series b
 // (nothing to reuse) comes first and takes the slot; series a, whose runs
 // were all computed by another study, must complete while b's first run is
@@ -487,6 +479,14 @@ TEST(StudyRun, RunsComputedBeforeDoNotWaitForAFreeSlot) {
   EXPECT_LT(a_ids.back(), b_ids[1]);
 }
 
+// A run whose inputs were computed before takes that result instead of
+// running (docs/studies.md "Runs already computed"). The studies name the
+// paper's wall scenario, so each run's inputs load and have a fingerprint;
+// the testing executor never reads them. Case C's first run (4 km/s,
+// 0.11 g/cm, 1.4 mm) is Case A's 4 km/s run: with one job Case A ends first
+// and Case C takes its result. Bisection, so that each study asks for the
+// same values whatever the store already holds (the guided search learns
+// from other studies' series on the same wall).
 TEST(StudyRun, ARunWhoseInputsWereComputedBeforeTakesThatResult) {
   Scratch s("reuse");
   const std::string scenario = (fs::path(WHIPPLE_TEST_SOURCE_DIR) / "templates" / "paper" / "wall.yaml").string();
