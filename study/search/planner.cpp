@@ -303,8 +303,10 @@ SeriesProgress derive_progress(const db::SeriesRecord& series, const std::vector
   // A guided value depends on other series' runs, which may have completed
   // since it was proposed: a series with a run in flight keeps wanting that
   // value (after a kill too), so what it asked for is what it runs.
+  // (Before its first run the search proposes two values, the bracket's
+  // ends, and the series still waits: its guided start needs the guide.)
   bool waiting = false;
-  if (series.kind == "threshold" && st.state == SearchState::Searching && st.next.size() == 1) {
+  if (series.kind == "threshold" && st.state == SearchState::Searching && (st.next.size() == 1 || runs.empty())) {
     std::vector<double> flying;
     for (const auto& r : runs)
       if (r.state == "running" || r.state == "pending") flying.push_back(r.value);

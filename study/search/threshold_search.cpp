@@ -100,13 +100,33 @@ SearchStatus derive_search(const SearchSettings& s, const std::vector<Observatio
   if (done.empty() && guide && s.guided) pair = guided_start(s, *guide);
   const bool started_by_pair = done.empty() ? pair.has_value() : !at_end;
   if (done.empty() && pair) {
-    out.next = {pair->first, pair->second};
+    // One at a time: the second run of the pair is placed from the first's
+    // outcome (below), so the values run are the same however many jobs
+    // run at once and whenever a slot frees.
+    out.next = {pair->first};
     return out;
   }
   if (!started_by_pair) {
     for (double x : {s.lo, s.hi})
       if (!seen(done, x)) out.next.push_back(x);
     if (!out.next.empty()) return out;
+  }
+  // The pair's second run: when the first stands at the prediction (within
+  // 0.9 t of it; not pushed away by the guard's zone), the second stands
+  // 0.9 t across it on the side its outcome points to, so that a good
+  // prediction converges in two runs. That is the pair's second value when
+  // the first came out as expected; when it did not, the partner moves to
+  // the other side, and either outcome of it leaves no more than the pair
+  // did: a bracket of 0.9 t, or a side of the first bracket shorter than
+  // the guard allowed (guided_start). A first run pushed to the zone's edge
+  // says the prediction lies beyond it: its partner would most likely come
+  // out the same, so the far end of the bracket comes next (below).
+  if (started_by_pair && done.size() == 1 && guide && guide->predicted_limit) {
+    const double u = sign * done.front().value, gap = 0.9 * s.tolerance;
+    if (std::abs(sign * *guide->predicted_limit - u) <= gap) {
+      out.next.push_back(to_x(std::clamp(done.front().failure ? u - gap : u + gap, u_lo, u_hi)));
+      return out;
+    }
   }
 
   std::optional<double> a, b;            // largest safe u, smallest failing u

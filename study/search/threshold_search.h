@@ -28,9 +28,13 @@
 // limit instead of the bracket's ends, placed so that either failed guess
 // leaves a bracket that bisection closes in one run fewer: a good prediction
 // converges in two runs, a wrong one costs at most what bisection would have
-// (the missing end is then run, and the search goes on as above). Which start
-// a series took is read from its runs (its first completed run is at an end
-// or not), so a resumed search goes on the same way.
+// (the missing end is then run, and the search goes on as above). The pair
+// is run one at a time: its second run stands 0.9 tolerances across the
+// first on the side the first's outcome points to (or, when the guard pushed
+// the first away from the prediction, the far end is run), so the values run
+// do not depend on how many jobs run at once. Which start a series took is
+// read from its runs (its first completed run is at an end or not), so a
+// resumed search goes on the same way.
 #include <optional>
 #include <utility>
 #include <string>

@@ -481,6 +481,41 @@ TEST(StudyRun, RunsComputedBeforeDoNotWaitForAFreeSlot) {
   EXPECT_LT(a_ids.back(), b_ids[1]);
 }
 
+// With two jobs, a guided series on a wall whose earlier series is still
+// searching waits before its first run (docs/studies.md "Fewer runs per
+// limit"), so that it starts from the guide, not from its bracket's ends.
+// The law puts b's limit at 3.5 km/s x sqrt(0.11/0.08) = 4.104 km/s; a's
+// runs, carried to 0.08 g/cm by V^2 m', predict it within a's 50 m/s
+// bracket, inside the guided start's zone of [3, 5] km/s.
+TEST(StudyRun, AGuidedSeriesWaitsForItsWallBeforeItsFirstRun) {
+  Scratch s("wait-first");
+  const fs::path f = s.dir / "wait.yaml";
+  std::ofstream(f) << "study:\n  name: wait\n  scenario: "
+                   << (fs::path(WHIPPLE_TEST_SOURCE_DIR) / "templates" / "paper" / "wall.yaml").string()
+                   << "\n  resolution: coarse\n  series:\n"
+                      "    - name: a\n      wall_type: 1\n      wall_thickness: 16 mm\n"
+                      "      projectile_mass: 0.11 g/cm\n      shield_thickness: 1.4 mm\n"
+                      "      search: {variable: velocity, bracket: [2.0 km/s, 4.0 km/s], tolerance: 0.05 km/s}\n"
+                      "    - name: b\n      wall_type: 1\n      wall_thickness: 16 mm\n"
+                      "      projectile_mass: 0.08 g/cm\n      shield_thickness: 1.4 mm\n"
+                      "      search: {variable: velocity, bracket: [3.0 km/s, 5.0 km/s], tolerance: 0.05 km/s}\n";
+  const Result r = cli(s, {"run", f.string(), "--db", s.db(), "--executor", "fake", "--jobs", "2"}, kFastEnv);
+  ASSERT_EQ(r.status, 0) << r.err;
+  Store st = Store::open(s.db(), OpenMode::ReadOnly);
+  const auto last_a = st.query("SELECT max(r.id) FROM runs r JOIN series se ON se.id = r.series_id WHERE se.key LIKE 'a[%'");
+  const auto b = st.query("SELECT r.id, r.value FROM runs r JOIN series se ON se.id = r.series_id "
+                          "WHERE se.key LIKE 'b[%' AND r.state = 'completed' ORDER BY r.id");
+  ASSERT_GE(b.rows.size(), 2u);
+  // b's first run comes after a's last, and is not at an end of its bracket.
+  EXPECT_GT(num(b.rows[0][0]), num(last_a.rows[0][0]));
+  for (const auto& row : b.rows) EXPECT_TRUE(num(row[1]) != 3000.0 && num(row[1]) != 5000.0) << num(row[1]);
+  // Bisection takes 2 + ceil(log2(40)) = 8 runs; the guided start, from a
+  // prediction within 0.45 t or so, two or three.
+  EXPECT_LE(b.rows.size(), 3u);
+  const auto t = st.query("SELECT threshold, threshold_uncertainty FROM series WHERE key LIKE 'b[%'");
+  EXPECT_LE(std::abs(num(t.rows[0][0]) - 3500.0 * std::sqrt(0.11 / 0.08)), num(t.rows[0][1]) + 1e-9);
+}
+
 // A run whose inputs were computed before takes that result instead of
 // running (docs/studies.md "Runs already computed"). The studies name the
 // paper's wall scenario, so each run's inputs load and have a fingerprint;

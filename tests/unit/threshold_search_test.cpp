@@ -277,7 +277,8 @@ struct StartCount {
   int runs = 0, bisection = 0, worse = 0, pair_only = 0, limits = 0;
   double max_error = 0;
 };
-StartCount count_started(const SearchSettings& s, double (*load)(double), double offset_tol) {
+// jobs: how many of the proposed values are run before deriving again.
+StartCount count_started(const SearchSettings& s, double (*load)(double), double offset_tol, int jobs = 2) {
   StartCount c;
   const int n = 97;
   for (int i = 1; i < n; ++i) {
@@ -289,9 +290,10 @@ StartCount count_started(const SearchSettings& s, double (*load)(double), double
     for (int guard = 0; guard < 100; ++guard) {
       st = derive_search(s, runs, guide);
       if (st.state != SearchState::Searching) break;
-      // The pair's second run may complete first: the search reads the same.
+      // Of two values proposed together, the second may complete first.
       std::vector<double> next = st.next;
       if (next.size() == 2) std::swap(next[0], next[1]);
+      if (static_cast<int>(next.size()) > jobs) next.resize(jobs);
       for (double v : next) runs.push_back({v, fails(v), load(v), std::nullopt});
     }
     for (int guard = 0; guard < 100; ++guard) {
@@ -316,20 +318,32 @@ TEST(ThresholdSearch, GuidedStartNeverTakesMoreRunsThanBisection) {
   const SearchSettings shield{0.5e-3, 3e-3, 0.5e-3, 3e-3, 0.05e-3, FailureSide::Below};
   for (double off : {-100.0, -3.0, -1.0, -0.5, -0.1, 0.0, 0.1, 0.5, 1.0, 3.0, 100.0}) {
     for (const auto* st : {&velocity, &shield}) {
-      const StartCount c = count_started(*st, st == &velocity ? velocity_load : shield_load, off);
-      EXPECT_EQ(c.worse, 0) << "prediction off by " << off << " tolerances";
-      EXPECT_LE(c.max_error, 0.5 + 1e-9);
+      for (int jobs : {1, 2}) {
+        const StartCount c = count_started(*st, st == &velocity ? velocity_load : shield_load, off, jobs);
+        EXPECT_EQ(c.worse, 0) << "prediction off by " << off << " tolerances, jobs " << jobs;
+        EXPECT_LE(c.max_error, 0.5 + 1e-9);
+      }
     }
   }
   // Exact: the pair alone converges wherever the zone lets it stand on the
   // limit. The velocity bracket is 40 tolerances, bisection's budget 64:
   // either failed guess must leave at most 32, so the pair's first run lies
-  // in [7.1, 32] tolerances from 2 km/s: 24.9 of 40 (62 % of the limits).
+  // in [7.1, 32] tolerances from 2 km/s: 24.9 of 40 (62 % of the limits),
+  // and two more, where the first run at the zone's edge fails and its
+  // partner below it closes the bracket. Measured: 64 of 96 in the pair,
+  // 275 runs against bisection's 768 (64 % fewer); a limit beyond the zone
+  // costs its first run, the far end and bisection from the first run.
   const StartCount v = count_started(velocity, velocity_load, 0.0);
   std::printf("guided start, exact prediction: %d runs / %d bisection, %d of %d limits in the pair alone\n",
               v.runs, v.bisection, v.pair_only, v.limits);
-  EXPECT_GE(v.pair_only, 0.6 * v.limits);
-  EXPECT_LE(v.runs, 0.55 * v.bisection);
+  EXPECT_GE(v.pair_only, 0.62 * v.limits);
+  EXPECT_LE(v.runs, 0.4 * v.bisection);
+  // The pair is run one at a time, so one job runs the same values.
+  const StartCount one = count_started(velocity, velocity_load, 0.0, 1);
+  EXPECT_EQ(one.runs, v.runs);
+  EXPECT_EQ(one.pair_only, v.pair_only);
+  // A prediction 0.3 t off still converges in the pair wherever it did.
+  EXPECT_GE(count_started(velocity, velocity_load, 0.3).pair_only, v.pair_only);
 }
 
 TEST(ThresholdSearch, GuidedStartPairIsPlacedAcrossThePrediction) {
