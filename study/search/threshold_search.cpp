@@ -54,21 +54,33 @@ std::optional<double> guided_point(double a, double b, double load_a, double loa
   return std::clamp(u, lo, hi);
 }
 
-std::optional<std::pair<double, double>> guided_start(const SearchSettings& s, const LoadGuide& guide) {
-  if (!guide.predicted_limit || !std::isfinite(*guide.predicted_limit)) return std::nullopt;
+namespace {
+// Where the guided start's first run (u-ordered: the one expected safe) may
+// stand: both runs failing must leave [u_lo, p1] within the budget
+// tol·2^(R−1), both safe [p1 + 0.9 t, u_hi]. None when the bracket is too
+// narrow for a pair.
+std::optional<std::pair<double, double>> pair_zone(const SearchSettings& s) {
   const double sign = s.failure_side == FailureSide::Above ? 1.0 : -1.0;
   const double u_lo = std::min(sign * s.lo, sign * s.hi), u_hi = std::max(sign * s.lo, sign * s.hi);
   const double width = u_hi - u_lo, t = s.tolerance;
   if (!(width > t)) return std::nullopt;
   const int R = static_cast<int>(std::ceil(std::log2(width / t) - 1e-12));
   const double half_budget = t * std::ldexp(1.0, R - 1) * (1 - 1e-9);
-  // Both runs fail: [u_lo, p1] must be at most the budget; both safe:
-  // [p2, u_hi] must be. With p2 = p1 + 0.9 t, p1 lies in [lo_p1, hi_p1].
   const double gap = 0.9 * t;
   const double lo_p1 = std::max(u_hi - half_budget - gap, u_lo + 1e-9 * width);
   const double hi_p1 = std::min(u_lo + half_budget, u_hi - gap - 1e-9 * width);
   if (!(lo_p1 <= hi_p1)) return std::nullopt;
-  const double p1 = std::clamp(sign * *guide.predicted_limit - 0.5 * gap, lo_p1, hi_p1);
+  return std::make_pair(lo_p1, hi_p1);
+}
+}  // namespace
+
+std::optional<std::pair<double, double>> guided_start(const SearchSettings& s, const LoadGuide& guide) {
+  if (!guide.predicted_limit || !std::isfinite(*guide.predicted_limit)) return std::nullopt;
+  const auto zone = pair_zone(s);
+  if (!zone) return std::nullopt;
+  const double sign = s.failure_side == FailureSide::Above ? 1.0 : -1.0;
+  const double gap = 0.9 * s.tolerance;
+  const double p1 = std::clamp(sign * *guide.predicted_limit - 0.5 * gap, zone->first, zone->second);
   return std::make_pair(sign * p1, sign * (p1 + gap));
 }
 
@@ -111,19 +123,30 @@ SearchStatus derive_search(const SearchSettings& s, const std::vector<Observatio
       if (!seen(done, x)) out.next.push_back(x);
     if (!out.next.empty()) return out;
   }
-  // The pair's second run: when the first stands at the prediction (within
-  // 0.9 t of it; not pushed away by the guard's zone), the second stands
-  // 0.9 t across it on the side its outcome points to, so that a good
-  // prediction converges in two runs. That is the pair's second value when
-  // the first came out as expected; when it did not, the partner moves to
-  // the other side, and either outcome of it leaves no more than the pair
-  // did: a bracket of 0.9 t, or a side of the first bracket shorter than
-  // the guard allowed (guided_start). A first run pushed to the zone's edge
-  // says the prediction lies beyond it: its partner would most likely come
-  // out the same, so the far end of the bracket comes next (below).
-  if (started_by_pair && done.size() == 1 && guide && guide->predicted_limit) {
+  // The pair's second run: when the first stands at the prediction (inside
+  // the zone, not pushed to its edge by the guard), the second stands 0.9 t
+  // across it on the side its outcome points to, so that a good prediction
+  // converges in two runs. That is the pair's second value when the first
+  // came out as expected; when it did not, the partner moves to the other
+  // side, and either outcome of it leaves no more than the pair did: a
+  // bracket of 0.9 t, or a side of the first bracket shorter than the guard
+  // allowed (pair_zone). A first run at the zone's edge says the prediction
+  // lies beyond it: its partner would most likely come out the same, so the
+  // far end of the bracket comes next (below). "At the prediction" is read
+  // from the guide's prediction where there is one (within 0.9 t of the
+  // first run); the first run itself may end the guide (its load joins the
+  // wall's pool and may end the separation), and then from where the first
+  // run stands: strictly inside the zone.
+  if (started_by_pair && done.size() == 1) {
     const double u = sign * done.front().value, gap = 0.9 * s.tolerance;
-    if (std::abs(sign * *guide->predicted_limit - u) <= gap) {
+    bool at_prediction = false;
+    if (guide && guide->predicted_limit) {
+      at_prediction = std::abs(sign * *guide->predicted_limit - u) <= gap;
+    } else if (const auto zone = pair_zone(s)) {
+      const double eps = 1e-9 * (u_hi - u_lo);
+      at_prediction = u > zone->first + eps && u < zone->second - eps;
+    }
+    if (at_prediction) {
       out.next.push_back(to_x(std::clamp(done.front().failure ? u - gap : u + gap, u_lo, u_hi)));
       return out;
     }

@@ -370,6 +370,28 @@ TEST(ThresholdSearch, GuidedStartPairIsPlacedAcrossThePrediction) {
   EXPECT_FALSE(guided_start(velocity, LoadGuide{whipple::db::Metric::EMax, 1.0, std::nullopt}));
 }
 
+// The pair's second run when the first run's own load has ended the guide
+// (measured for real: Case B's first run, P at a load below a safe one of
+// Case A, took away the separation): read from where the first run stands.
+TEST(ThresholdSearch, PairsSecondRunWithoutTheGuideIsReadFromTheFirstRun) {
+  const SearchSettings velocity{2000, 4000, 2000, 4000, 50, FailureSide::Above};
+  const LoadGuide g{whipple::db::Metric::EMax, 1.0, 3000.0};
+  SearchStatus st = derive_search(velocity, {}, g);
+  ASSERT_EQ(st.next.size(), 1u);
+  EXPECT_DOUBLE_EQ(st.next[0], 3000.0 - 0.45 * 50);  // the pair's first, alone
+  // Inside the zone: 0.9 t across it, towards the side its outcome points to.
+  st = derive_search(velocity, {{2977.5, true, 0.5, std::nullopt}}, std::nullopt);
+  ASSERT_EQ(st.next.size(), 1u);
+  EXPECT_DOUBLE_EQ(st.next[0], 2977.5 - 45);
+  st = derive_search(velocity, {{2977.5, false, 0.5, std::nullopt}}, std::nullopt);
+  ASSERT_EQ(st.next.size(), 1u);
+  EXPECT_DOUBLE_EQ(st.next[0], 2977.5 + 45);
+  // At the zone's edge (a prediction of 3.9 km/s put it at 3.6): the far end.
+  st = derive_search(velocity, {{3600.0, false, 0.5, std::nullopt}}, std::nullopt);
+  ASSERT_EQ(st.next.size(), 1u);
+  EXPECT_DOUBLE_EQ(st.next[0], 4000.0);
+}
+
 TEST(ThresholdSearch, GuideFromRunsIsTheSeparatingMetricsMidpoint) {
   // Ê separates: its midpoint; Ê overlaps but Î separates: Î's; neither: none.
   std::vector<Observation> runs = {{3000, false, 0.60e6, 400}, {3500, true, 0.80e6, 500}};
