@@ -481,6 +481,11 @@ void print_plan(std::ostream& out, const StudySpec& study, const std::vector<Ser
   if (computed > 0)
     out << "; " << computed << " of them computed before (their results are reused, at no cost)";
   out << "\n";
+  // Bisection's count, an upper bound for the guided search: what guides a
+  // series is other series' runs, unknown before they run.
+  if (study.search_method == "guided")
+    out << "  (expected: bisection's runs; the guided search takes as many for the first series on a wall\n"
+           "   and fewer for those after it where the wall's limit load holds: docs/studies.md \"Fewer runs per limit\")\n";
   auto costs = [&](const char* what, const std::map<std::string, double>& seconds,
                    const std::map<std::string, int>& measured) {
     out << "  cost per run" << what << " (one core):";
