@@ -17,6 +17,11 @@ const char* to_string(SearchState s) {
 }
 
 namespace {
+// The pair's spacing, in tolerances: two runs this far apart on either side
+// of a limit close its bracket (guided_point, guided_start, the pair's
+// second run).
+constexpr double kPairGap = 0.9;
+
 std::string num(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.6g", v);
@@ -42,7 +47,7 @@ std::optional<double> guided_point(double a, double b, double load_a, double loa
   // the side that leaves the smaller bracket: P expected when the limit is
   // in the lower half, NP in the upper; the run after, from the other side,
   // then closes a bracket of 0.9 t around it.
-  const double u = limit < 0.5 * (a + b) ? limit + 0.45 * tolerance : limit - 0.45 * tolerance;
+  const double u = limit < 0.5 * (a + b) ? limit + 0.5 * kPairGap * tolerance : limit - 0.5 * kPairGap * tolerance;
   // The guard: bisection closes a bracket of width W in R = ceil(log2(W/t))
   // runs; a point that leaves at most t·2^(R−1) on either side keeps that.
   const double width = b - a;
@@ -66,7 +71,7 @@ std::optional<std::pair<double, double>> pair_zone(const SearchSettings& s) {
   if (!(width > t)) return std::nullopt;
   const int R = static_cast<int>(std::ceil(std::log2(width / t) - 1e-12));
   const double half_budget = t * std::ldexp(1.0, R - 1) * (1 - 1e-9);
-  const double gap = 0.9 * t;
+  const double gap = kPairGap * t;
   const double lo_p1 = std::max(u_hi - half_budget - gap, u_lo + 1e-9 * width);
   const double hi_p1 = std::min(u_lo + half_budget, u_hi - gap - 1e-9 * width);
   if (!(lo_p1 <= hi_p1)) return std::nullopt;
@@ -79,7 +84,7 @@ std::optional<std::pair<double, double>> guided_start(const SearchSettings& s, c
   const auto zone = pair_zone(s);
   if (!zone) return std::nullopt;
   const double sign = s.failure_side == FailureSide::Above ? 1.0 : -1.0;
-  const double gap = 0.9 * s.tolerance;
+  const double gap = kPairGap * s.tolerance;
   const double p1 = std::clamp(sign * *guide.predicted_limit - 0.5 * gap, zone->first, zone->second);
   return std::make_pair(sign * p1, sign * (p1 + gap));
 }
@@ -106,7 +111,8 @@ SearchStatus derive_search(const SearchSettings& s, const std::vector<Observatio
   // The first runs: the bracket's two ends (together), or the guided
   // start's pair. A search that began with the pair has a first completed
   // run at neither end; it runs an end only when both of the pair came out
-  // on the same side (below).
+  // on the same side, or when its first run stood at the zone's edge
+  // (below).
   const bool at_end = !done.empty() && (done.front().value == s.lo || done.front().value == s.hi);
   std::optional<std::pair<double, double>> pair;
   if (done.empty() && guide && s.guided) pair = guided_start(s, *guide);
@@ -138,7 +144,7 @@ SearchStatus derive_search(const SearchSettings& s, const std::vector<Observatio
   // wall's pool and may end the separation), and then from where the first
   // run stands: strictly inside the zone.
   if (started_by_pair && done.size() == 1) {
-    const double u = sign * done.front().value, gap = 0.9 * s.tolerance;
+    const double u = sign * done.front().value, gap = kPairGap * s.tolerance;
     bool at_prediction = false;
     if (guide && guide->predicted_limit) {
       at_prediction = std::abs(sign * *guide->predicted_limit - u) <= gap;
