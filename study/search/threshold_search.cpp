@@ -114,6 +114,23 @@ SearchStatus derive_search(const SearchSettings& s, const std::vector<Observatio
   // on the same side, or when its first run stood at the zone's edge
   // (below).
   const bool at_end = !done.empty() && (done.front().value == s.lo || done.front().value == s.hi);
+  // A prediction outside the first bracket says the limit lies beyond one
+  // of its ends: that end is run first, alone, and when it comes out as
+  // predicted (safe below a limit above the bracket, failing above one
+  // below it) the bracket is widened from it at once: the other end's
+  // outcome is then implied by monotony, and bisection would have run it
+  // for nothing. A first run that does not come out as predicted is
+  // followed by the other end, as bisection's two ends: never more runs.
+  std::optional<double> outside_end;  // u of that end
+  if (guide && s.guided && guide->predicted_limit && std::isfinite(*guide->predicted_limit)) {
+    const double u_pred = sign * *guide->predicted_limit;
+    if (u_pred > u_hi) outside_end = u_hi;
+    else if (u_pred < u_lo) outside_end = u_lo;
+  }
+  if (done.empty() && outside_end) {
+    out.next = {to_x(*outside_end)};
+    return out;
+  }
   std::optional<std::pair<double, double>> pair;
   if (done.empty() && guide && s.guided) pair = guided_start(s, *guide);
   const bool started_by_pair = done.empty() ? pair.has_value() : !at_end;
@@ -124,7 +141,24 @@ SearchStatus derive_search(const SearchSettings& s, const std::vector<Observatio
     out.next = {pair->first};
     return out;
   }
-  if (!started_by_pair) {
+  bool other_end_implied = false;
+  if (!started_by_pair && outside_end) {
+    const auto it = std::find_if(done.begin(), done.end(),
+                                 [&](const Observation& o) { return o.value == to_x(*outside_end); });
+    if (it == done.end()) {
+      out.next = {to_x(*outside_end)};
+      return out;
+    }
+    other_end_implied = *outside_end == u_hi ? !it->failure : it->failure;
+  }
+  // Runs that already straddle the limit need no end of the first bracket:
+  // this is where a search widened from the end nearest its prediction and
+  // then lost its guide (a run's load ended the separation). Plain
+  // bisection runs both ends before anything else, so it never gets here
+  // with an end missing.
+  const bool straddled = std::any_of(done.begin(), done.end(), [](const Observation& o) { return o.failure; }) &&
+                         std::any_of(done.begin(), done.end(), [](const Observation& o) { return !o.failure; });
+  if (!started_by_pair && !other_end_implied && !straddled) {
     for (double x : {s.lo, s.hi})
       if (!seen(done, x)) out.next.push_back(x);
     if (!out.next.empty()) return out;

@@ -34,7 +34,10 @@
 // the first away from the prediction, the far end is run), so the values run
 // do not depend on how many jobs run at once. Which start a series took is
 // read from its runs (its first completed run is at an end or not), so a
-// resumed search goes on the same way.
+// resumed search goes on the same way. A prediction outside the first
+// bracket starts instead at the end nearest it, alone; when that end comes
+// out as predicted the bracket is widened from it at once, without the
+// other end (implied by monotony), else the other end follows.
 #include <optional>
 #include <utility>
 #include <string>

@@ -370,6 +370,83 @@ TEST(ThresholdSearch, GuidedStartPairIsPlacedAcrossThePrediction) {
   EXPECT_FALSE(guided_start(velocity, LoadGuide{whipple::db::Metric::EMax, 1.0, std::nullopt}));
 }
 
+// A prediction beyond the first bracket: the template's bracket missed the
+// limit, as Table 3 Case B's 0.028-0.11 g/cm does at coarse, where the
+// limit is 0.111 g/cm (docs/studies.md "Fewer runs per limit"). The end
+// nearest the prediction is run first; when it comes out as predicted the
+// bracket is widened from it at once, else the other end follows. For
+// limits below, inside and above the bracket and predictions on either
+// side, the search never takes more runs than bisection and finds the limit
+// as well; with the limit and the prediction beyond the same end it takes
+// one run fewer (the other end, which bisection runs for nothing).
+TEST(ThresholdSearch, APredictionBeyondTheBracketRunsThatEndFirst) {
+  using whipple::db::Metric;
+  const SearchSettings velocity{2000, 4000, 1000, 8000, 50, FailureSide::Above};
+  const LoadGuide above{Metric::EMax, velocity_load(4500), 4500.0};
+  SearchStatus st = derive_search(velocity, {}, above);
+  ASSERT_EQ(st.next, std::vector<double>{4000.0});
+  // Safe as predicted: widened by the bracket's span, without 2 km/s.
+  st = derive_search(velocity, {{4000, false, velocity_load(4000), std::nullopt}}, above);
+  EXPECT_EQ(st.next, std::vector<double>{6000.0});
+  // Failing, against the prediction: the other end, as bisection.
+  st = derive_search(velocity, {{4000, true, velocity_load(4000), std::nullopt}}, above);
+  EXPECT_EQ(st.next, std::vector<double>{2000.0});
+  // Widened from 4 km/s, and then a run's load ended the guide (as in Case B
+  // at coarse): the runs straddle the limit, so 2 km/s is still not run.
+  st = derive_search(velocity, {{4000, false, velocity_load(4000), std::nullopt},
+                                {6000, true, velocity_load(6000), std::nullopt},
+                                {5000, true, velocity_load(5000), std::nullopt}});
+  EXPECT_EQ(st.next, std::vector<double>{4500.0});
+  // Below the bracket: the lower end first, failing as predicted: widened
+  // down to the bound.
+  const LoadGuide below{Metric::EMax, velocity_load(1500), 1500.0};
+  EXPECT_EQ(derive_search(velocity, {}, below).next, std::vector<double>{2000.0});
+  EXPECT_EQ(derive_search(velocity, {{2000, true, velocity_load(2000), std::nullopt}}, below).next,
+            std::vector<double>{1000.0});
+  // Shield thickness fails below: a prediction thinner than the bracket
+  // runs its thin end first, and widens towards the lower bound.
+  const SearchSettings shield{1.4e-3, 4e-3, 0.5e-3, 8e-3, 0.1e-3, FailureSide::Below};
+  const LoadGuide thin{Metric::EMax, shield_load(1.2e-3), 1.2e-3};
+  EXPECT_EQ(derive_search(shield, {}, thin).next, std::vector<double>{1.4e-3});
+  EXPECT_EQ(derive_search(shield, {{1.4e-3, false, shield_load(1.4e-3), std::nullopt}}, thin).next,
+            std::vector<double>{0.5e-3});
+
+  for (const auto* s : {&velocity, &shield}) {
+    const bool is_v = s == &velocity;
+    double (*load)(double) = is_v ? velocity_load : shield_load;
+    const double x_lo = std::min(s->bound_lo, s->bound_hi), x_hi = std::max(s->bound_lo, s->bound_hi);
+    int saved = 0, beyond_same_end = 0;
+    for (int i = 1; i < 60; ++i) {
+      const double t = x_lo + (x_hi - x_lo) * (i + 0.37) / 61;  // the true limit, on no run's value
+      auto fails = [&](double x) { return s->failure_side == FailureSide::Above ? x >= t : x <= t; };
+      std::vector<Observation> plain;
+      SearchStatus sb;
+      for (int guard = 0; guard < 100 && (sb = derive_search(*s, plain)).state == SearchState::Searching; ++guard)
+        for (double v : sb.next) plain.push_back({v, fails(v), load(v), std::nullopt});
+      ASSERT_EQ(sb.state, SearchState::Converged);
+      for (double prediction : {0.9 * std::min(s->lo, s->hi), t, 1.1 * std::max(s->lo, s->hi)}) {
+        const LoadGuide g{Metric::EMax, load(t), prediction};
+        std::vector<Observation> runs;
+        for (int guard = 0; guard < 100 && (st = derive_search(*s, runs, g)).state == SearchState::Searching; ++guard)
+          for (double v : st.next) runs.push_back({v, fails(v), load(v), std::nullopt});
+        ASSERT_EQ(st.state, SearchState::Converged) << "limit " << t << ", prediction " << prediction;
+        EXPECT_LE(runs.size(), plain.size()) << "limit " << t << ", prediction " << prediction;
+        EXPECT_LE(std::abs(*st.threshold - t), 0.5 * s->tolerance + 1e-12);
+        const double end_lo = std::min(s->lo, s->hi), end_hi = std::max(s->lo, s->hi);
+        const bool same_end = (t > end_hi && prediction > end_hi) || (t < end_lo && prediction < end_lo);
+        if (same_end) {
+          ++beyond_same_end;
+          saved += static_cast<int>(plain.size() - runs.size());
+          EXPECT_GE(plain.size() - runs.size(), 1u) << "limit " << t << ", prediction " << prediction;
+        }
+      }
+    }
+    std::printf("%s: %d searches with the limit and the prediction beyond the same end, %d runs saved\n",
+                is_v ? "velocity" : "shield", beyond_same_end, saved);
+    EXPECT_GT(beyond_same_end, 20);
+  }
+}
+
 // The pair's second run when the first run's own load has ended the guide
 // (measured for real: Case B's first run, P at a load below a safe one of
 // Case A, took away the separation): read from where the first run stands.
