@@ -114,6 +114,15 @@ SearchStatus derive_search(const SearchSettings& s, const std::vector<Observatio
   // on the same side, or when its first run stood at the zone's edge
   // (below).
   const bool at_end = !done.empty() && (done.front().value == s.lo || done.front().value == s.hi);
+  std::optional<double> a, b;            // largest safe u, smallest failing u
+  double u_min = u_lo, u_max = u_hi;     // the span probed so far
+  for (const Observation& o : done) {
+    const double u = sign * o.value;
+    u_min = std::min(u_min, u);
+    u_max = std::max(u_max, u);
+    if (o.failure) b = b ? std::min(*b, u) : u;
+    else a = a ? std::max(*a, u) : u;
+  }
   // A prediction outside the first bracket says the limit lies beyond one
   // of its ends: that end is run first, alone, and when it comes out as
   // predicted (safe below a limit above the bracket, failing above one
@@ -156,8 +165,7 @@ SearchStatus derive_search(const SearchSettings& s, const std::vector<Observatio
   // then lost its guide (a run's load ended the separation). Plain
   // bisection runs both ends before anything else, so it never gets here
   // with an end missing.
-  const bool straddled = std::any_of(done.begin(), done.end(), [](const Observation& o) { return o.failure; }) &&
-                         std::any_of(done.begin(), done.end(), [](const Observation& o) { return !o.failure; });
+  const bool straddled = a && b;
   if (!started_by_pair && !other_end_implied && !straddled) {
     for (double x : {s.lo, s.hi})
       if (!seen(done, x)) out.next.push_back(x);
@@ -192,15 +200,6 @@ SearchStatus derive_search(const SearchSettings& s, const std::vector<Observatio
     }
   }
 
-  std::optional<double> a, b;            // largest safe u, smallest failing u
-  double u_min = u_lo, u_max = u_hi;     // the span probed so far
-  for (const Observation& o : done) {
-    const double u = sign * o.value;
-    u_min = std::min(u_min, u);
-    u_max = std::max(u_max, u);
-    if (o.failure) b = b ? std::min(*b, u) : u;
-    else a = a ? std::max(*a, u) : u;
-  }
   if (a) out.safe = to_x(*a);
   if (b) out.fail = to_x(*b);
 

@@ -437,7 +437,7 @@ TEST(ThresholdSearch, APredictionBeyondTheBracketRunsThatEndFirst) {
         if (same_end) {
           ++beyond_same_end;
           saved += static_cast<int>(plain.size() - runs.size());
-          EXPECT_GE(plain.size() - runs.size(), 1u) << "limit " << t << ", prediction " << prediction;
+          EXPECT_LT(runs.size(), plain.size()) << "limit " << t << ", prediction " << prediction;
         }
       }
     }
