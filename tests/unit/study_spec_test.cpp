@@ -5,6 +5,7 @@
 // was expected.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -648,4 +649,37 @@ TEST(StudySpec, WhippleStudySearchesAScenarioKeyWithItsSetKeys) {
     EXPECT_EQ(e.line(), 8);
     EXPECT_NE(e.message().find("search or sweep one of its scenario keys"), std::string::npos) << e.what();
   }
+}
+
+// Every study the project ships parses where it lies, against its own
+// scenario, so a template cannot drift from the scenario keys it sets.
+// The default-preset JSC validation on Hong et al.'s fracture constants
+// (docs/whipple.md) carries the three constants, in SI, to every run.
+TEST(StudySpec, EveryShippedStudyTemplateParses) {
+  const fs::path dir = fs::path(WHIPPLE_TEST_SOURCE_DIR) / "templates" / "studies";
+  int parsed = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    const StudySpec s = parse_study(slurp(entry.path()), entry.path().string(), dir.string());
+    EXPECT_FALSE(s.series.empty());
+    ++parsed;
+  }
+  EXPECT_GE(parsed, 10);  // the templates listed in docs/studies.md
+
+  const fs::path hong = dir / "whipple_jsc_hong_default.yaml";
+  const StudySpec s = parse_study(slurp(hong), hong.string(), dir.string());
+  EXPECT_EQ(s.scenario_kind, "whipple");
+  EXPECT_EQ(s.resolution, "default");
+  EXPECT_TRUE(s.sp_is_failure);
+  ASSERT_EQ(s.series.size(), 3u);
+  const auto ov = run_overrides(s.series[1], 3.5e-3);
+  const auto has = [&](const std::string& k) { return std::find(ov.begin(), ov.end(), k) != ov.end(); };
+  EXPECT_TRUE(has("resolution=default"));
+  EXPECT_TRUE(has("materials.aluminium_6061_t6.damage.D1=0.29"));
+  EXPECT_TRUE(has("materials.aluminium_6061_t6.damage.D2=1.356"));
+  EXPECT_TRUE(has("materials.aluminium_6061_t6.damage.D3=-2.567"));
+  EXPECT_TRUE(has("projectile.velocity=5 km/s"));
+  EXPECT_DOUBLE_EQ(s.series[1].search.lo, 3.0e-3);
+  EXPECT_DOUBLE_EQ(s.series[1].search.hi, 4.0e-3);
 }
