@@ -208,7 +208,9 @@ void render(const fs::path& dir, const Chart& c, const std::string& dat, const s
      << "set terminal pngcairo size " << c.width << "," << c.height << " enhanced font 'Sans,11'\n"
      << "set output '" << c.name << ".png'\n"
      << "set title \"" << c.title << "\"\n"
-     << "set grid\nset key outside right top\n"
+     // The legend below the plot: its titles name wall, preset and laminate
+     // and are long, and beside the plot they took most of the page's width.
+     << "set grid\nset key outside below\n"
      << body
      << "set terminal svg size " << c.width << "," << c.height << " enhanced font 'Sans,11'\n"
      << "set output '" << c.name << ".svg'\n"
@@ -260,10 +262,11 @@ Chart chart_emax(const fs::path& dir, const SeriesSummary& s) {
 
 // Figure 6 (Ê_max,b) and its Î_max,b twin: the metric of each series that
 // has one, with its uncertainty; the .dat marks an overlapping series.
-std::optional<Chart> chart_metric_b(const fs::path& dir, const std::vector<SeriesSummary>& ss, const MetricInfo& m) {
+std::optional<Chart> chart_metric_b(const fs::path& dir, const std::vector<SeriesSummary>& ss, const MetricInfo& m,
+                                    const std::string& caption_tail) {
   Chart c{m.chart, std::string(m.gp) + " of each series",
           std::string(m.text) + " of each series with its uncertainty (half the gap between the bracketing " +
-              m.quantity + " values)."};
+              m.quantity + " values)." + caption_tail};
   std::ostringstream d;
   d << "# index value[" << m.gp_unit << "] uncertainty[" << m.gp_unit << "] series wall_type overlap(1|0)\n";
   int i = 0;
@@ -1162,24 +1165,41 @@ std::vector<Chart> draw_charts(const fs::path& tmp, const std::vector<SeriesSumm
                                                         plain_number(*one->e_max * kE) + " MJ/m²"});
     }
   }
+  // The charts of Ê_max,b and Î_max,b (Figures 6 and 7) draw a series only
+  // once its search has ended: while it still searches, its bracket is wider
+  // than the tolerance and its midpoint not yet the limit load, so a point
+  // drawn from it would read as a result. The series table still lists it.
+  std::vector<SeriesSummary> ended;
+  std::string still_searching;
+  for (const auto& s : ss) {
+    if (s.rec.state != "pending" && s.rec.state != "searching") ended.push_back(s);
+    else if (s.e_max_b.value || s.i_max_b.value)
+      still_searching += (still_searching.empty() ? "" : ", ") + label_of(s.rec);
+  }
+  const std::string left_out =
+      still_searching.empty() ? "" : " Left out while their search goes on: " + still_searching + ".";
   // Figure 6 and its twin: one point per series.
   for (const MetricInfo* m : {&kEMaxB, &kIMaxB}) {
     std::vector<const SeriesSummary*> with;
-    for (const auto& s : ss)
+    for (const auto& s : ended)
       if ((s.*m->member).value) with.push_back(&s);
     if (with.size() >= 2) {
-      if (auto c = chart_metric_b(tmp, ss, *m)) charts.push_back(*c);
+      if (auto c = chart_metric_b(tmp, ended, *m, left_out)) charts.push_back(*c);
     } else if (with.size() == 1) {
       const db::Separation& x = (*with[0]).*m->member;
       skipped.push_back({m->chart, std::string("one series has ") + m->text + ": " + label_of(with[0]->rec) + " (" +
                                        series_title(with[0]->rec) + "), " +
                                        with_uncertainty(*x.value * m->scale, *x.half_gap * m->scale, m->unit) +
-                                       (x.overlap ? std::string(" (OVERLAP: ") + m->quantity + " does not separate P from NP)" : "")});
+                                       (x.overlap ? std::string(" (OVERLAP: ") + m->quantity + " does not separate P from NP)" : "") +
+                                       left_out});
+    } else if (!still_searching.empty()) {
+      skipped.push_back({m->chart, std::string("no series has ended its search yet: ") + still_searching +
+                                       " still searching"});
     }
   }
   // Figure 7 and the threshold velocity, per curve against wall thickness.
   std::map<std::string, std::vector<std::array<double, 3>>> fig7, vlim;
-  for (const auto& s : ss) {
+  for (const auto& s : ended) {
     if (s.rec.wall_type == "none" || !s.rec.wall_thickness_m) continue;
     const double t = *s.rec.wall_thickness_m * 1e3;
     if (s.e_max_b.value) fig7[curve_of(s.rec)].push_back({t, *s.e_max_b.value * kE, *s.e_max_b.half_gap * kE});
@@ -1205,7 +1225,9 @@ std::vector<Chart> draw_charts(const fs::path& tmp, const std::vector<SeriesSumm
               " " + with_uncertainty(pts[0][1], pts[0][2], unit);
     skipped.push_back({c.name, text});
   };
-  by_wall(fig7, {"emax_b_vs_wall", "Ê_{max,b} against wall thickness", "Ê_max,b against wall thickness for each wall."},
+  by_wall(fig7,
+          {"emax_b_vs_wall", "Ê_{max,b} against wall thickness",
+           "Ê_max,b against wall thickness for each wall." + left_out},
           "Ê_{max,b} (MJ/m^2)", "Ê_max,b", "MJ/m²");
   by_wall(vlim,
           {"threshold_velocity_vs_wall", "Threshold velocity against wall thickness",

@@ -268,6 +268,40 @@ TEST_F(Report, WritesEveryChartWithValidImagesDataRowsAndLinks) {
     EXPECT_NE(md.find(p), std::string::npos) << p;
 }
 
+// A series still searching has a bracket but not yet a limit: its Ê_max,b
+// (the midpoint of a bracket wider than the tolerance) stays in the series
+// table, marked `searching`, and is left out of the Ê_max,b charts, whose
+// captions name it. With S2 (wall 1, 4 mm) searching, the Ê_max,b chart holds
+// S1 and S3 only, and no wall has two thicknesses left: the charts against
+// wall thickness become rows of "Charts not drawn".
+TEST_F(Report, ASeriesStillSearchingIsTabledButNotCharted) {
+  {
+    Store st = Store::open(db, OpenMode::ReadWrite);
+    for (auto r : st.series_of_study(st.find_study("fixture")->id))
+      if (r.key == "wall1-4mm") {
+        r.state = "searching";
+        r.threshold.reset();
+        r.threshold_uncertainty.reset();
+        st.write_series_result(r);
+      }
+  }
+  const fs::path out = s.dir / "rep";
+  const Result r = cli(s.dir, {"report", "--db", db, "--out", out.string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(data_rows(out / "emax_b.dat"), 2);
+  const std::string dat = slurp(out / "emax_b.dat");
+  EXPECT_NE(dat.find(" 0.73 0.03 S1 "), std::string::npos) << dat;
+  EXPECT_NE(dat.find(" 0.45 0.05 S3 "), std::string::npos) << dat;
+  EXPECT_EQ(dat.find(" S2 "), std::string::npos) << dat;
+  EXPECT_FALSE(fs::exists(out / "emax_b_vs_wall.png"));
+  EXPECT_FALSE(fs::exists(out / "threshold_velocity_vs_wall.png"));
+  const std::string md = slurp(out / "report.md");
+  EXPECT_NE(md.find("| searching | — | 0.82 ± 0.02 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("Left out while their search goes on: S2."), std::string::npos) << md;
+  EXPECT_NE(md.find("| emax_b_vs_wall | wall 1, coarse, Gr/Ep of Table 2: one wall thickness, 2 mm, Ê_max,b 0.73 ± 0.03"),
+            std::string::npos) << md;
+}
+
 // A searched scenario key such as materials.gr_ep.failure.scale is text from
 // the data: in the charts' titles and axis labels its underscores must stay
 // underscores, not turn the next letter into a subscript (gnuplot's enhanced
