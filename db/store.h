@@ -73,6 +73,9 @@ struct SeriesRecord {
   std::string inputs_json;    // the fixed inputs and extra --set pairs, for provenance
   // Result, derived from the runs and written back after each of them.
   std::string state = "pending";  // pending|searching|converged|no_limit|failed|done
+  // Its search has ended (converged, no limit, inconsistent, failed, done):
+  // its bracket and loads no longer change.
+  bool ended() const { return state != "pending" && state != "searching"; }
   std::optional<double> bracket_safe, bracket_fail;   // current bracket, SI
   std::optional<double> threshold, threshold_uncertainty;
   std::optional<double> e_max_b, e_max_b_uncertainty;  // J/m²

@@ -1172,7 +1172,7 @@ std::vector<Chart> draw_charts(const fs::path& tmp, const std::vector<SeriesSumm
   std::vector<SeriesSummary> ended;
   std::string still_searching;
   for (const auto& s : ss) {
-    if (s.rec.state != "pending" && s.rec.state != "searching") ended.push_back(s);
+    if (s.rec.ended()) ended.push_back(s);
     else if (s.e_max_b.value || s.i_max_b.value)
       still_searching += (still_searching.empty() ? "" : ", ") + label_of(s.rec);
   }
@@ -1193,7 +1193,7 @@ std::vector<Chart> draw_charts(const fs::path& tmp, const std::vector<SeriesSumm
                                        (x.overlap ? std::string(" (OVERLAP: ") + m->quantity + " does not separate P from NP)" : "") +
                                        left_out});
     } else if (!still_searching.empty()) {
-      skipped.push_back({m->chart, std::string("no series has ended its search yet: ") + still_searching +
+      skipped.push_back({m->chart, std::string("no series with ") + m->text + " has ended its search yet: " + still_searching +
                                        " still searching"});
     }
   }
@@ -1207,7 +1207,8 @@ std::vector<Chart> draw_charts(const fs::path& tmp, const std::vector<SeriesSumm
       vlim[curve_of(s.rec)].push_back({t, *s.rec.threshold * 1e-3, s.rec.threshold_uncertainty.value_or(0) * 1e-3});
   }
   auto by_wall = [&](const std::map<std::string, std::vector<std::array<double, 3>>>& rows, Chart c,
-                     const std::string& ylabel, const std::string& what, const std::string& unit) {
+                     const std::string& ylabel, const std::string& what, const std::string& unit,
+                     const std::string& note = "") {
     if (rows.empty()) return;
     std::size_t most = 0;
     for (const auto& [curve, pts] : rows) {
@@ -1223,12 +1224,12 @@ std::vector<Chart> draw_charts(const fs::path& tmp, const std::vector<SeriesSumm
     for (const auto& [curve, pts] : rows)
       text += (text.empty() ? "" : "; ") + curve + ": one wall thickness, " + plain_number(pts[0][0]) + " mm, " + what +
               " " + with_uncertainty(pts[0][1], pts[0][2], unit);
-    skipped.push_back({c.name, text});
+    skipped.push_back({c.name, note.empty() ? text : text + "." + note});
   };
   by_wall(fig7,
           {"emax_b_vs_wall", "Ê_{max,b} against wall thickness",
            "Ê_max,b against wall thickness for each wall." + left_out},
-          "Ê_{max,b} (MJ/m^2)", "Ê_max,b", "MJ/m²");
+          "Ê_{max,b} (MJ/m^2)", "Ê_max,b", "MJ/m²", left_out);
   by_wall(vlim,
           {"threshold_velocity_vs_wall", "Threshold velocity against wall thickness",
            "Threshold (ballistic-limit) velocity against wall thickness for each wall."},

@@ -250,7 +250,7 @@ int run_study(const StudySpec& spec, const StudyRunOptions& options, std::ostrea
   DbLock lock(options.db_path, spec.name);
   const db::StudyRecord study = register_study(store, spec, options, out);
   int active = 0;
-  for (const auto& s : store.series_of_study(study.id)) active += s.state == "pending" || s.state == "searching";
+  for (const auto& s : store.series_of_study(study.id)) active += !s.ended();
   const StudyRunOptions opt = with_default_split(options, active, usable_cores(), &out);
   SearchPlan plan(spec, opt);
   add_series(store, spec, study, plan);

@@ -165,8 +165,6 @@ double interpolate_limit_load(const std::vector<std::pair<double, double>>& by_t
 }
 
 namespace {
-bool series_terminal(const db::SeriesRecord& s) { return s.state != "pending" && s.state != "searching"; }
-
 // The exponents of the debris load in the impact (velocity, mass per
 // length, shield thickness): Ê_max, an energy per area, as V² m′ / H_d;
 // Î_max, a momentum per area, as V m′ / H_d. A prior for where to start,
@@ -231,7 +229,7 @@ SeriesGuide same_wall_guide(db::Store& store, const db::SeriesRecord& series) {
       if (!same && !kin) continue;
       const bool before = s.study_id == series.study_id && s.ordinal < series.ordinal;
       if (s.study_id == series.study_id && !before) continue;
-      if (!series_terminal(s)) {
+      if (!s.ended()) {
         if (before) out.waiting_for = s.key;
         continue;
       }

@@ -298,8 +298,10 @@ TEST_F(Report, ASeriesStillSearchingIsTabledButNotCharted) {
   const std::string md = slurp(out / "report.md");
   EXPECT_NE(md.find("| searching | — | 0.82 ± 0.02 |"), std::string::npos) << md;
   EXPECT_NE(md.find("Left out while their search goes on: S2."), std::string::npos) << md;
+  // The chart against wall thickness is not drawn because S2 was left out; its row says so.
   EXPECT_NE(md.find("| emax_b_vs_wall | wall 1, coarse, Gr/Ep of Table 2: one wall thickness, 2 mm, Ê_max,b 0.73 ± 0.03"),
             std::string::npos) << md;
+  EXPECT_NE(md.find("Ê_max,b 0.45 ± 0.05 MJ/m². Left out while their search goes on: S2. |"), std::string::npos) << md;
 }
 
 // A searched scenario key such as materials.gr_ep.failure.scale is text from
