@@ -1198,11 +1198,14 @@ std::vector<Chart> draw_charts(const fs::path& tmp, const std::vector<SeriesSumm
     }
   }
   // Figure 7 and the threshold velocity, per curve against wall thickness.
-  std::map<std::string, std::vector<std::array<double, 3>>> fig7, vlim;
+  std::map<std::string, std::vector<std::array<double, 3>>> fig7, fig7_impulse, vlim;
   for (const auto& s : ended) {
     if (s.rec.wall_type == "none" || !s.rec.wall_thickness_m) continue;
     const double t = *s.rec.wall_thickness_m * 1e3;
     if (s.e_max_b.value) fig7[curve_of(s.rec)].push_back({t, *s.e_max_b.value * kE, *s.e_max_b.half_gap * kE});
+    if (s.i_max_b.value)
+      fig7_impulse[curve_of(s.rec)].push_back(
+          {t, *s.i_max_b.value * kIMaxB.scale, *s.i_max_b.half_gap * kIMaxB.scale});
     if (s.rec.variable == "velocity" && s.rec.threshold)
       vlim[curve_of(s.rec)].push_back({t, *s.rec.threshold * 1e-3, s.rec.threshold_uncertainty.value_or(0) * 1e-3});
   }
@@ -1228,8 +1231,16 @@ std::vector<Chart> draw_charts(const fs::path& tmp, const std::vector<SeriesSumm
   };
   by_wall(fig7,
           {"emax_b_vs_wall", "Ê_{max,b} against wall thickness",
-           "Ê_max,b against wall thickness for each wall." + left_out},
+           "Ê_max,b against wall thickness for each wall (a series whose Ê_max does not separate P from NP is "
+           "drawn too; the series table flags it)." + left_out},
           "Ê_{max,b} (MJ/m^2)", "Ê_max,b", "MJ/m²", left_out);
+  // Figure 7's twin for the impulse: the paper draws Ê_max,b only, and Î_max,b
+  // beside it shows whether the other load orders the walls the same way.
+  by_wall(fig7_impulse,
+          {"imax_b_vs_wall", "Î_{max,b} against wall thickness",
+           "Î_max,b against wall thickness for each wall (a series whose Î_max does not separate P from NP is "
+           "drawn too; the series table flags it)." + left_out},
+          "Î_{max,b} (kN s/m^2)", "Î_max,b", "kN s/m²", left_out);
   by_wall(vlim,
           {"threshold_velocity_vs_wall", "Threshold velocity against wall thickness",
            "Threshold (ballistic-limit) velocity against wall thickness for each wall."},

@@ -105,12 +105,13 @@ RunEnd completed_end(const char* outcome, double e_max) {
   return end;
 }
 
-void build_fixture(const fs::path& dir, const std::string& db, const std::string& variable = "velocity") {
+void build_fixture(const fs::path& dir, const std::string& db, const std::string& variable = "velocity",
+                   const std::vector<FixtureSeries>& series = kSeries) {
   Store s = Store::open(db, OpenMode::ReadWrite);
   const StudyRecord st = fixture_study("fixture", "f00dfeed", "fixture.yaml");
   const std::int64_t study = s.create_study(st);
   int ordinal = 1;
-  for (const auto& fs_ : kSeries) {
+  for (const auto& fs_ : series) {
     SeriesRecord r;
     r.study_id = study;
     r.key = fs_.key;
@@ -145,7 +146,7 @@ void build_fixture(const fs::path& dir, const std::string& db, const std::string
     }
   }
   for (auto r : s.series_of_study(study)) {
-    for (const auto& fs_ : kSeries)
+    for (const auto& fs_ : series)
       if (r.key == fs_.key) {
         r.state = "converged";
         r.threshold = fs_.threshold;
@@ -235,6 +236,11 @@ TEST_F(Report, WritesEveryChartWithValidImagesDataRowsAndLinks) {
   EXPECT_FALSE(fs::exists(out / "imax_b.png"));
   EXPECT_NE(md.find("| imax_b | one series has Î_max,b: S1 (wall 1, 2 mm, coarse, Gr/Ep of Table 2), 0.475 ± 0.005"),
             std::string::npos) << md;
+  // Nor is Figure 7's impulse twin, which has that one point on one wall.
+  EXPECT_FALSE(fs::exists(out / "imax_b_vs_wall.png"));
+  EXPECT_NE(md.find("| imax_b_vs_wall | wall 1, coarse, Gr/Ep of Table 2: one wall thickness, 2 mm, Î_max,b 0.475 ± "
+                    "0.005 kN s/m² |"),
+            std::string::npos) << md;
   std::ifstream csv(out / "series.csv");
   std::string line;
   std::getline(csv, line);
@@ -302,6 +308,31 @@ TEST_F(Report, ASeriesStillSearchingIsTabledButNotCharted) {
   EXPECT_NE(md.find("| emax_b_vs_wall | wall 1, coarse, Gr/Ep of Table 2: one wall thickness, 2 mm, Ê_max,b 0.73 ± 0.03"),
             std::string::npos) << md;
   EXPECT_NE(md.find("Ê_max,b 0.45 ± 0.05 MJ/m². Left out while their search goes on: S2. |"), std::string::npos) << md;
+}
+
+// Figure 7's twin for the impulse: with Î_max on S2's runs too, wall 1 has
+// Î_max,b at two thicknesses and the chart is drawn. S2: smallest failing
+// 600 N s/m² (5500), largest safe 560 (5000) -> 0.58 ± 0.02 kN s/m²; S1 as
+// in the fixture, 0.475 ± 0.005 (overlapping, drawn all the same); S3 has
+// no Î_max and no point.
+TEST_F(Report, ImpulseAgainstWallThicknessIsDrawnWhereAWallHasTwoThicknesses) {
+  std::vector<FixtureSeries> series = kSeries;
+  series[1].runs[0].i_max = 500.0;
+  series[1].runs[1].i_max = 560.0;
+  series[1].runs[2].i_max = 600.0;
+  const std::string db2 = (s.dir / "impulse.db").string();
+  build_fixture(s.dir / "impulse", db2, "velocity", series);
+  const fs::path out = s.dir / "rep_impulse";
+  const Result r = cli(s.dir, {"report", "--db", db2, "--out", out.string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(data_rows(out / "imax_b_vs_wall.dat"), 2);
+  const std::string dat = slurp(out / "imax_b_vs_wall.dat");
+  EXPECT_NE(dat.find("\n2 0.475 0.005\n4 0.58 0.02\n"), std::string::npos) << dat;
+  const std::string png = slurp(out / "imax_b_vs_wall.png");
+  ASSERT_GE(png.size(), 8u);
+  EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  const std::string md = slurp(out / "report.md");
+  EXPECT_NE(md.find("| 0.58 ± 0.02 |"), std::string::npos) << md;
 }
 
 // A searched scenario key such as materials.gr_ep.failure.scale is text from
