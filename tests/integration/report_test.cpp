@@ -170,6 +170,16 @@ std::uint32_t be32(const std::string& s, std::size_t at) {
          (std::uint32_t(std::uint8_t(s[at + 2])) << 8) | std::uint32_t(std::uint8_t(s[at + 3]));
 }
 
+// A PNG file: its signature, then an IHDR chunk with a width and a height above zero.
+void expect_valid_png(const fs::path& path) {
+  const std::string png = slurp(path);
+  ASSERT_GE(png.size(), 24u) << path;
+  EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8)) << path;
+  EXPECT_EQ(png.substr(12, 4), "IHDR") << path;
+  EXPECT_GT(be32(png, 16), 0u) << path;
+  EXPECT_GT(be32(png, 20), 0u) << path;
+}
+
 class Report : public ::testing::Test {
  protected:
   Scratch s;
@@ -190,12 +200,7 @@ TEST_F(Report, WritesEveryChartWithValidImagesDataRowsAndLinks) {
   for (const auto& [name, rows] : expected) {
     for (const char* ext : {".gp", ".dat", ".svg", ".png"}) EXPECT_TRUE(fs::exists(out / (name + ext))) << name << ext;
     EXPECT_EQ(data_rows(out / (name + ".dat")), rows) << name;
-    const std::string png = slurp(out / (name + ".png"));
-    ASSERT_GE(png.size(), 24u) << name;
-    EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8)) << name;
-    EXPECT_EQ(png.substr(12, 4), "IHDR") << name;
-    EXPECT_GT(be32(png, 16), 0u) << name;
-    EXPECT_GT(be32(png, 20), 0u) << name;
+    expect_valid_png(out / (name + ".png"));
   }
   // S2 and S3 have no result file: no profile chart for them.
   EXPECT_FALSE(fs::exists(out / "profile_S2.png"));
@@ -328,9 +333,7 @@ TEST_F(Report, ImpulseAgainstWallThicknessIsDrawnWhereAWallHasTwoThicknesses) {
   EXPECT_EQ(data_rows(out / "imax_b_vs_wall.dat"), 2);
   const std::string dat = slurp(out / "imax_b_vs_wall.dat");
   EXPECT_NE(dat.find("\n2 0.475 0.005\n4 0.58 0.02\n"), std::string::npos) << dat;
-  const std::string png = slurp(out / "imax_b_vs_wall.png");
-  ASSERT_GE(png.size(), 8u);
-  EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  expect_valid_png(out / "imax_b_vs_wall.png");
   const std::string md = slurp(out / "report.md");
   EXPECT_NE(md.find("| 0.58 ± 0.02 |"), std::string::npos) << md;
 }
