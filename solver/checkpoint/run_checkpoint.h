@@ -27,8 +27,9 @@
 namespace whipple::solver::checkpoint {
 
 // Bumped whenever the layout of any section changes. 2: the adaptivity
-// section carries the layers' ρ0 and the mass floor's count.
-inline constexpr std::uint32_t kFormatVersion = 2;
+// section carries the layers' ρ0 and the mass floor's count. 3: the run end's
+// samples carry whether the wall is cracked through.
+inline constexpr std::uint32_t kFormatVersion = 3;
 inline constexpr const char* kFileName = "checkpoint.bin";
 
 struct CheckpointHeader {

@@ -73,8 +73,9 @@ struct OutcomeReport {
 OutcomeReport classify_outcome(const ParticleSet& ps, const Model& model, const WallGeometry& wall,
                                const OutcomeSettings& settings = {});
 
-// Lattice spacing of particle i in its reference state, sqrt(m′/ρ0).
-double reference_spacing(const ParticleSet& ps, const Model& model, std::size_t i);
+// Lattice spacing of particle i in its reference state, sqrt(m′/ρ0) (rings:
+// sqrt(m′/(ρ0 r0)), m′ per radian).
+double reference_spacing(const ParticleSet& ps, const Model& model, std::size_t i, bool rings = false);
 
 // True for wall material that carries no tension any more (step 1 above).
 bool is_loose(const ParticleSet& ps, const Model& model, std::size_t i);

@@ -48,8 +48,11 @@ RunEndMonitor::Sample RunEndMonitor::measure(const Simulation& sim) const {
     }
     if (is_loose(ps, model, i)) {
       ++s.loose;
-      if (std::abs(ps.x0[i] - wall_.x_impact) <= settings_.zone_half_width && depth > 0)
+      if (std::abs(ps.x0[i] - wall_.x_impact) <= settings_.zone_half_width && depth > 0) {
         s.depth = std::max(s.depth, (wall_.y_top - ps.y0[i]) / depth);
+        // Its centre began in the rear row: half a spacing from the face.
+        if (!s.through && ps.y0[i] - wall_.y_rear <= reference_spacing(ps, model, i, wall_.rings)) s.through = true;
+      }
       continue;
     }
     const bool in_zone = std::abs(ps.x[i] - wall_.x_impact) <= settings_.zone_half_width &&
@@ -80,7 +83,9 @@ void RunEndMonitor::decide(const Sample& s) {
   const bool failing = calm_since_ >= 0 &&
                        (s.depth > calm_depth_ ||
                         s.loose > calm_loose_ + settings_.failure_growth * static_cast<double>(calm_loose_));
-  const bool calm = flux_passed && !failing && peak_ > 0 && s.zone_energy <= settings_.settle_fraction * peak_;
+  const bool cracked_through = s.through && !settings_.settle_cracked_through;
+  const bool calm = flux_passed && !failing && !cracked_through && peak_ > 0 &&
+                    s.zone_energy <= settings_.settle_fraction * peak_;
   if (!calm) { calm_since_ = -1; return; }
   if (calm_since_ < 0) { calm_since_ = s.t; calm_loose_ = s.loose; calm_depth_ = s.depth; }
   if (lasted(s.t - calm_since_, settings_.quiet_time)) reason_ = "settled";
@@ -115,13 +120,14 @@ void RunEndMonitor::write_json(output::JsonWriter& w) const {
   w.field("flux_fraction", settings_.flux_fraction);
   w.field("stop_on_perforation", settings_.stop_on_perforation);
   w.field("perforation_hold_s", settings_.perforation_hold);
+  w.field("settle_cracked_through", settings_.settle_cracked_through);
   w.field("peak_zone_energy_J_per_m", peak_);
   w.field("peak_time_s", peak_time_);
   w.field("calm_since_s", calm_since_);
-  std::vector<double> t, e, p, l, d;
+  std::vector<double> t, e, p, l, d, c;
   for (const auto& s : history_) {
     t.push_back(s.t); e.push_back(s.zone_energy); p.push_back(s.pending);
-    l.push_back(static_cast<double>(s.loose)); d.push_back(s.depth);
+    l.push_back(static_cast<double>(s.loose)); d.push_back(s.depth); c.push_back(s.through ? 1 : 0);
   }
   w.key("history");
   w.begin_object();
@@ -130,6 +136,7 @@ void RunEndMonitor::write_json(output::JsonWriter& w) const {
   w.field("pending_debris_J_per_m", p);
   w.field("loose_wall_particles", l);
   w.field("damage_depth", d);
+  w.field("cracked_through", c);
   w.end_object();
   w.end_object();
 }

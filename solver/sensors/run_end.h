@@ -19,7 +19,11 @@
 // quiet_time: the pending energy has stayed below flux_fraction of the energy
 // already crossed, the zone energy below settle_fraction of its peak, the
 // damage depth has not grown and the loose count has not grown by more than
-// failure_growth of itself. It is "perforated" once the outcome monitor has
+// failure_growth of itself, and the wall is not cracked through (no loose
+// particle of the zone from the wall's rear row: a cut through the whole
+// thickness opens into a hole or not by the motion of what it cut free,
+// which the zone energy does not judge; settle_cracked_through lifts this).
+// It is "perforated" once the outcome monitor has
 // seen P for perforation_hold and the pending energy is below flux_fraction
 // too (the Ê profile of a perforated run is complete, so the threshold search
 // compares like with like). Without a wall only the pending energy decides
@@ -45,6 +49,9 @@ struct RunEndSettings {
   double flux_fraction = 0.01;      // pending debris energy below this × energy crossed
   bool stop_on_perforation = true;
   double perforation_hold = 2e-6;   // s P must persist before the run stops
+  // true: a wall cracked through to its rear row may settle too (the rule
+  // before docs/walls.md "End time", "Cracked through").
+  bool settle_cracked_through = false;
 };
 
 class RunEndMonitor final : public StepObserver, public output::SummaryContributor {
@@ -64,6 +71,8 @@ class RunEndMonitor final : public StepObserver, public output::SummaryContribut
     double t = 0, zone_energy = 0, pending = 0;
     long loose = 0;
     double depth = 0;  // damage depth, share of the wall thickness
+    // A loose zone particle began within one own spacing of the rear face.
+    bool through = false;
   };
   // One measurement of the state, and the decision on it (on_step does
   // both every check_interval; public for tests).

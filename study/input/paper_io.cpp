@@ -296,6 +296,7 @@ void read_time(const YamlDocument& doc, const YAML::Node& node, solver::PaperPar
   e.quiet_time = t.quantity("quiet_time", k::time, e.quiet_time);
   if (e.quiet_time < 0) t.fail(t.get("quiet_time"), "`quiet_time` must not be negative");
   e.stop_on_perforation = t.boolean("stop_on_perforation", e.stop_on_perforation);
+  e.settle_cracked_through = t.boolean("settle_cracked_through", e.settle_cracked_through);
   e.perforation_hold = t.quantity("perforation_hold", k::time, e.perforation_hold);
   if (e.perforation_hold < 0) t.fail(t.get("perforation_hold"), "`perforation_hold` must not be negative");
   p.courant = t.positive("courant", k::dimensionless, p.courant);

@@ -70,6 +70,10 @@ LoadedScenario read_whipple_scenario(const YamlDocument& doc, const YAML::Node& 
   PaperInput in;
   in.params.wall_time_per_thickness = p.wall_time_per_thickness;
   in.check_every = 1e-6;
+  // A wall cracked through may settle: the kind's measured results
+  // (docs/whipple.md) are with that rule; the paper kind's rule that it may
+  // not was measured on laminate and hybrid walls (docs/walls.md "End time").
+  in.params.run_end.settle_cracked_through = true;
   if (r.has("time")) read_time(doc, r.get("time"), in.params, in);
   if (r.has("outcome")) read_outcome(doc, r.get("outcome"), in.params, in);
   // Generation and merger, off unless asked for: the kind's measured

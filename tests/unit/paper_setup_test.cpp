@@ -728,14 +728,17 @@ TEST(PaperInput, EndAndSensorKeysReachTheSettings) {
   EXPECT_DOUBLE_EQ(d.params.run_end.settle_fraction, 0.5);
   EXPECT_DOUBLE_EQ(d.params.run_end.quiet_time, 10e-6);
   EXPECT_TRUE(d.params.run_end.stop_on_perforation);
+  EXPECT_FALSE(d.params.run_end.settle_cracked_through);  // a wall cut through goes on (docs/walls.md)
   const auto in = paper_input({"sensor.deposit=particle", "sensor.averaging_width=16mm", "time.limit=300us",
-                               "time.quiet_time=5us", "time.stop_on_perforation=false", "time.zone_half_width=30mm"});
+                               "time.quiet_time=5us", "time.stop_on_perforation=false", "time.zone_half_width=30mm",
+                               "time.settle_cracked_through=true"});
   const auto& p = in.params;
   EXPECT_EQ(p.sensor_deposit, FluxDeposit::Particle);
   EXPECT_DOUBLE_EQ(p.sensor_averaging, 16e-3);
   EXPECT_DOUBLE_EQ(p.end_limit, 300e-6);
   EXPECT_DOUBLE_EQ(p.run_end.quiet_time, 5e-6);
   EXPECT_FALSE(p.run_end.stop_on_perforation);
+  EXPECT_TRUE(p.run_end.settle_cracked_through);
   EXPECT_DOUBLE_EQ(p.run_end.zone_half_width, 30e-3);
   const PaperSetup s = build_paper_setup(p);
   EXPECT_DOUBLE_EQ(s.end_time, 300e-6);  // the hard limit given

@@ -5,6 +5,8 @@
 #include <memory>
 
 #include "solver/sensors/run_end.h"
+#include "support/blocks.h"
+#include "support/paper_materials.h"
 
 using namespace whipple::solver;
 
@@ -87,6 +89,69 @@ TEST(RunEnd, DeeperDamageRestartsTheCalmAndSlowGrowthWithinItsShareDoesNot) {
   EXPECT_EQ(end.stop_reason(), "");
   end.observe(Sample{20e-6, 10.0, 0.0, 110, 0.30});
   EXPECT_EQ(end.stop_reason(), "settled");
+}
+
+TEST(RunEnd, AWallCrackedThroughDoesNotSettleUnlessAskedTo) {
+  // Calm in every other respect from 2 µs on; cracked through from 4 µs: the
+  // calm restarts there and never lasts, so the run goes on to its limit.
+  auto sensor = crossed_sensor();
+  auto outcome = std::make_shared<OutcomeMonitor>(WallGeometry{}, OutcomeSettings{}, 2e-6);
+  RunEndMonitor end(settings(), WallGeometry{}, line(), sensor, outcome);
+  end.observe(Sample{0.0, 100.0, 0.0, 100, 0.9, false});
+  end.observe(Sample{2e-6, 10.0, 0.0, 100, 0.9, false});
+  for (int k = 2; k <= 40; ++k) end.observe(Sample{k * 2e-6, 10.0, 0.0, 100, 0.99, true});
+  EXPECT_EQ(end.stop_reason(), "");
+  // With settle_cracked_through the same states settle: the deeper damage at
+  // 4 µs restarts the calm, which begins again at 6 µs and lasts from there.
+  RunEndSettings lifted = settings();
+  lifted.settle_cracked_through = true;
+  RunEndMonitor old(lifted, WallGeometry{}, line(), sensor, outcome);
+  old.observe(Sample{0.0, 100.0, 0.0, 100, 0.9, false});
+  old.observe(Sample{2e-6, 10.0, 0.0, 100, 0.9, false});
+  for (int k = 2; k <= 40 && old.stop_reason().empty(); ++k) {
+    old.observe(Sample{k * 2e-6, 10.0, 0.0, 100, 0.99, true});
+    if (old.stop_reason() == "settled") EXPECT_DOUBLE_EQ(old.history().back().t, 16e-6);
+  }
+  EXPECT_EQ(old.stop_reason(), "settled");
+}
+
+TEST(RunEnd, CrackedThroughMeansALooseZoneParticleFromTheRearRow) {
+  // An aluminium wall of four rows of dx = 1 mm, top face at y = 0: row
+  // centres at 0.5, 1.5, 2.5 and 3.5 mm depth. A failed particle of the third
+  // row gives the damage depth 2.5/4 and no crack through; one of the rear
+  // row 3.5/4 and the crack through. Outside the zone neither counts.
+  const double dx = 1e-3;
+  ScenarioSpec spec;
+  spec.materials = {whipple::test_support::paper_aluminium()};
+  spec.spacing = dx;
+  spec.bodies = {whipple::test_support::block("wall", -20e-3, 20e-3, -4 * dx, 0.0)};
+  spec.bodies[0].role = BodyRole::Wall;
+  spec.settings.end_time = 1e-6;
+  Simulation sim = whipple::test_support::make_simulation(spec);
+  WallGeometry wall;
+  wall.x0 = -20e-3; wall.x1 = 20e-3; wall.y_top = 0; wall.y_rear = -4 * dx;
+  RunEndSettings zone = settings();
+  zone.zone_half_width = 10e-3;
+  RunEndMonitor end(zone, wall, line(), crossed_sensor(), nullptr);
+  auto& ps = sim.particles();
+  auto find = [&](double x, double y) {
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      if (std::abs(ps.x0[i] - x) < 0.1 * dx && std::abs(ps.y0[i] - y) < 0.1 * dx) return i;
+    ADD_FAILURE() << "no particle at " << x << ", " << y;
+    return std::size_t{0};
+  };
+  EXPECT_FALSE(end.measure(sim).through);
+  ps.flags[find(15.5e-3, -3.5e-3)] |= kFailed;  // rear row, outside the 10 mm zone
+  EXPECT_FALSE(end.measure(sim).through);
+  ps.flags[find(0.5e-3, -2.5e-3)] |= kFailed;
+  RunEndMonitor::Sample s = end.measure(sim);
+  EXPECT_FALSE(s.through);
+  EXPECT_NEAR(s.depth, 2.5 / 4.0, 1e-12);
+  EXPECT_EQ(s.loose, 2);
+  ps.flags[find(-0.5e-3, -3.5e-3)] |= kFailed;
+  s = end.measure(sim);
+  EXPECT_TRUE(s.through);
+  EXPECT_NEAR(s.depth, 3.5 / 4.0, 1e-12);
 }
 
 TEST(RunEnd, WithoutAWallTheRunEndsOnceTheDebrisHasPassed) {
