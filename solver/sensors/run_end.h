@@ -45,7 +45,7 @@ struct RunEndSettings {
   double zone_half_width = 50e-3;   // m about the shot line
   double settle_fraction = 0.5;     // zone energy below this × its peak
   double failure_growth = 0.05;     // loose count may grow by this share during the calm
-  double quiet_time = 10e-6;        // s the calm must last
+  double quiet_time = 30e-6;        // s the calm must last (docs/walls.md "End time")
   double flux_fraction = 0.01;      // pending debris energy below this × energy crossed
   bool stop_on_perforation = true;
   double perforation_hold = 2e-6;   // s P must persist before the run stops

@@ -74,6 +74,7 @@ LoadedScenario read_whipple_scenario(const YamlDocument& doc, const YAML::Node& 
   // (docs/whipple.md) are with that rule; the paper kind's rule that it may
   // not was measured on laminate and hybrid walls (docs/walls.md "End time").
   in.params.run_end.settle_cracked_through = true;
+  in.params.run_end.quiet_time = 10e-6;  // and its calm lasts 10 µs, as then
   if (r.has("time")) read_time(doc, r.get("time"), in.params, in);
   if (r.has("outcome")) read_outcome(doc, r.get("outcome"), in.params, in);
   // Generation and merger, off unless asked for: the kind's measured

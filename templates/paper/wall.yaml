@@ -34,7 +34,7 @@ paper:
     wall_time: 1.5 us/mm           # per mm of wall thickness
     settle_fraction: 0.5           # zone kinetic energy below this × its peak ...
     failure_growth: 0.05           # ... the loose wall particles grow by at most this share ...
-    quiet_time: 10 us              # ... and the damage gets no deeper, for this long
+    quiet_time: 30 us              # ... and the damage gets no deeper, for this long
     settle_cracked_through: false  # a wall cut to its rear row never settles (true: it may)
     flux_fraction: 0.01            # debris still on its way below this × the energy crossed
     zone_half_width: 50 mm         # the impact zone whose kinetic energy is watched

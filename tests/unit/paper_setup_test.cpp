@@ -726,7 +726,7 @@ TEST(PaperInput, EndAndSensorKeysReachTheSettings) {
   EXPECT_EQ(d.params.sensor_deposit, FluxDeposit::Kernel);  // the SPH estimate of the fluence
   EXPECT_DOUBLE_EQ(d.params.sensor_averaging, 40e-3);  // the narrowest window that converged (docs/walls.md)
   EXPECT_DOUBLE_EQ(d.params.run_end.settle_fraction, 0.5);
-  EXPECT_DOUBLE_EQ(d.params.run_end.quiet_time, 10e-6);
+  EXPECT_DOUBLE_EQ(d.params.run_end.quiet_time, 30e-6);  // a plate's runaway 21 µs after a 10 µs calm (docs/walls.md)
   EXPECT_TRUE(d.params.run_end.stop_on_perforation);
   EXPECT_FALSE(d.params.run_end.settle_cracked_through);  // a wall cut through goes on (docs/walls.md)
   const auto in = paper_input({"sensor.deposit=particle", "sensor.averaging_width=16mm", "time.limit=300us",
