@@ -81,19 +81,16 @@ const std::string kType1 = "--set wall.type=1 --set wall.thickness=16mm --set pr
 
 // Table 2's laminate at default, as measured (docs/wall_measurements.md
 // "With the wall: default"): the 4 km/s shot settled NP at 152 µs under the
-// 10 µs calm, its wall cracked but with no hole. This is where the model
-// departs from the paper, and why the calibrated laminate exists. Under the
-// 30 µs calm (docs/walls.md "End time") it was still running at 228 µs, NP,
-// its damage within the top 1 mm and 352 loose wall particles from 162 µs
-// on: it ends by the wall's rule, settled or at the hard limit, never at a
-// fixed time.
+// 10 µs calm, its wall cracked but with no hole; under the 30 µs calm
+// (docs/walls.md "End time") it settles NP at 237.8 µs, never cracked
+// through, Ê_max 0.4346 MJ/m² (2026-12-24, one thread, 2 221 s). This is
+// where the model departs from the paper, and why the calibrated laminate
+// exists.
 TEST(PaperType1, Table2LaminateNotPerforatedAt4kms) {
   const Result r = run_paper("table2_4kms_default", kType1 + " --set velocity=4km/s --set resolution=default");
   ASSERT_EQ(r.status, 0);
   EXPECT_EQ(r.outcome, "NP");
-  const bool wall_decided = r.json.find("\"reason\": \"settled\"") != std::string::npos ||
-                            r.json.find("\"reason\": \"hard_limit\"") != std::string::npos;
-  EXPECT_TRUE(wall_decided) << "the run end decided by the wall";
+  EXPECT_NE(r.json.find("\"reason\": \"settled\""), std::string::npos) << "the verdict settled";
 }
 
 // The calibrated laminate at default gives the paper's Figure 4: not
