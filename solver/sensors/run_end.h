@@ -64,6 +64,7 @@ class RunEndMonitor final : public StepObserver, public output::SummaryContribut
   void on_step(const Simulation& sim) override;
   std::string stop_reason() const override { return reason_; }
   std::string checkpoint_name() const override { return "run_end"; }
+  const RunEndSettings& settings() const { return settings_; }
   void checkpoint(checkpoint::Archive& a) override;
   void write_json(output::JsonWriter& w) const override;
 

@@ -110,7 +110,9 @@ TEST(RunEnd, AWallCrackedThroughDoesNotSettleUnlessAskedTo) {
   old.observe(Sample{2e-6, 10.0, 0.0, 100, 0.9, false});
   for (int k = 2; k <= 40 && old.stop_reason().empty(); ++k) {
     old.observe(Sample{k * 2e-6, 10.0, 0.0, 100, 0.99, true});
-    if (old.stop_reason() == "settled") EXPECT_DOUBLE_EQ(old.history().back().t, 16e-6);
+    if (old.stop_reason() == "settled") {
+      EXPECT_DOUBLE_EQ(old.history().back().t, 16e-6);
+    }
   }
   EXPECT_EQ(old.stop_reason(), "settled");
 }

@@ -5,10 +5,15 @@
 
 #include <cmath>
 #include <fstream>
+#include <memory>
 #include <sstream>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "solver/cases/whipple_setup.h"
+#include "solver/sensors/run_end.h"
+#include "solver/simulation.h"
 #include "study/input/scenario_io.h"
 
 namespace ws = whipple::study;
@@ -93,4 +98,34 @@ TEST(WhippleSetup, ArtificialStressReachesTheSolverWithTheKindsHOverDx) {
   // Off in the template itself.
   EXPECT_EQ(ws::load_scenario(kSource + "/templates/whipple/shot.yaml", {}).spec.settings.artificial_stress.epsilon,
             0.0);
+}
+
+// The kind keeps the run end its JSC results were measured with
+// (docs/whipple.md): a wall cracked through may settle, after a 10 µs calm;
+// the paper kind's 30 µs and no settling once cut through (docs/walls.md
+// "End time") were measured on laminate and hybrid walls. `time:` still
+// overrides both.
+TEST(WhippleSetup, RunEndKeepsTheRuleTheKindWasMeasuredWith) {
+  auto run_end_of = [](const std::string& time) {
+    std::ifstream in(kSource + "/templates/whipple/shot.yaml");
+    std::stringstream text;
+    text << in.rdbuf() << time;
+    ws::YamlDocument doc = ws::YamlDocument::load_string(text.str(), kSource + "/templates/whipple/test.yaml");
+    const ws::LoadedScenario s = ws::read_scenario_document(doc, {"resolution=coarse"});
+    solver::BuiltScenario b = ws::build_loaded_scenario(s);
+    solver::Simulation sim(std::move(b.model), std::move(b.particles), s.spec.settings);
+    ws::RunExtras ex;
+    for (const auto& make : s.extras) make(sim, ex);
+    std::shared_ptr<const solver::RunEndMonitor> end;
+    for (const auto& o : ex.observers)
+      if (auto m = std::dynamic_pointer_cast<const solver::RunEndMonitor>(o)) end = m;
+    if (!end) throw std::runtime_error("no run-end monitor attached");
+    return end->settings();
+  };
+  const solver::RunEndSettings kept = run_end_of("");
+  EXPECT_TRUE(kept.settle_cracked_through);
+  EXPECT_DOUBLE_EQ(kept.quiet_time, 10e-6);
+  const solver::RunEndSettings asked = run_end_of("  time: {settle_cracked_through: false, quiet_time: 30 us}\n");
+  EXPECT_FALSE(asked.settle_cracked_through);
+  EXPECT_DOUBLE_EQ(asked.quiet_time, 30e-6);
 }
