@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include <omp.h>
+
 #include "solver/kernel.h"
 
 namespace whipple::solver {
@@ -20,20 +22,30 @@ void Derivatives::resize(std::size_t n) {
 
 namespace {
 
-template <bool Periodic, bool Axi, bool Fix>
-std::uint64_t pair_loop(const ParticleSet& ps, const NeighborGrid& grid,
-                        const std::vector<PackedParticle>& packed,
-                        const std::vector<PairForces::SwitchState>& sw, const InteractionTable& table,
-                        const ViscositySettings& visc, Derivatives& out,
-                        const ArtificialStress* stress_fix, double as_w0) {
-  static_assert(!(Periodic && Axi), "an axisymmetric model has no periodic x");
+// Monaghan's artificial viscosity Π_ij, eqs. (4)-(6), of a pair with
+// (u_i − u_j)·(x_i − x_j) = vdotx; zero for a receding pair.
+inline double artificial_viscosity(const PackedParticle& pi, const PackedParticle& pj, double hij, double r2,
+                                   double vdotx, const ViscositySettings& visc) {
+  if (!(vdotx < 0.0)) return 0.0;
+  const double mu = hij * vdotx / (r2 + visc.zeta * hij * hij);
+  const double cbar = 0.5 * (pi.c + pj.c);
+  const double rhobar = 0.5 * (pi.rho + pj.rho);
+  return (-visc.a * mu * cbar + visc.b * mu * mu) / rhobar;
+}
+
+// The axisymmetric loop gathers: each particle sums its own terms, against
+// its neighbours and their mirror images across the axis, and adds its ring
+// terms (docs/axisymmetry.md); no periodic x.
+template <bool Fix>
+std::uint64_t pair_loop_axisymmetric(const ParticleSet& ps, const NeighborGrid& grid,
+                                     const std::vector<PackedParticle>& packed,
+                                     const std::vector<PairForces::SwitchState>& sw, const InteractionTable& table,
+                                     const ViscositySettings& visc, Derivatives& out,
+                                     const ArtificialStress* stress_fix, double as_w0) {
   const auto& order = grid.order();
   const std::size_t n = order.size();
-  const double period = grid.period();
-  const double half_period = 0.5 * period;
   const std::uint8_t* bonded = table.bonded.data();
   const int ngroups = table.groups;
-  const double va = visc.a, vb = visc.b, vzeta = visc.zeta;
   std::uint64_t pair_count = 0;
 
 #pragma omp parallel for schedule(dynamic, 512) reduction(+ : pair_count)
@@ -51,8 +63,8 @@ std::uint64_t pair_loop(const ParticleSet& ps, const NeighborGrid& grid,
 
     double drho = 0, ax = 0, ay = 0, de = 0;
     double lxx = 0, lxy = 0, lyx = 0, lyy = 0;
-    double own_mirror_x = 0;  // Axi: the x part of i's own stress term against mirror images
-    double nxx = 0;           // Axi: Σ V_j (x_j − x_i) ∂W/∂x_j over the pairs that act, ≈ 1
+    double own_mirror_x = 0;  // the x part of i's own stress term against mirror images
+    double nxx = 0;           // Σ V_j (x_j − x_i) ∂W/∂x_j over the pairs that act, ≈ 1
     std::uint64_t local_pairs = 0;
 
     // One pair: neighbour pj (a real particle, or the mirror image of one
@@ -60,11 +72,7 @@ std::uint64_t pair_loop(const ParticleSet& ps, const NeighborGrid& grid,
     auto interact = [&](const PackedParticle& pj, const PairForces::SwitchState& sj, const ArtificialStress& rj,
                         auto mirror_tag) {
       constexpr bool kMirror = decltype(mirror_tag)::value;
-      double dx = pi.x - pj.x;
-      if constexpr (Periodic) {
-        if (dx > half_period) dx -= period;
-        else if (dx < -half_period) dx += period;
-      }
+      const double dx = pi.x - pj.x;
       const double dy = pi.y - pj.y;
       const double r2 = dx * dx + dy * dy;
       const double hij = 0.5 * (pi.h + pj.h);
@@ -76,20 +84,13 @@ std::uint64_t pair_loop(const ParticleSet& ps, const NeighborGrid& grid,
       const double dvx = pi.vx - pj.vx, dvy = pi.vy - pj.vy;
       const double vdotx = dvx * dx + dvy * dy;
 
-      // Artificial viscosity Π_ij, eqs. (4)-(6): only for approaching pairs.
-      double pi_visc = 0.0;
-      if (vdotx < 0.0) {
-        const double mu = hij * vdotx / (r2 + vzeta * hij * hij);
-        const double cbar = 0.5 * (pi.c + pj.c);
-        const double rhobar = 0.5 * (pi.rho + pj.rho);
-        pi_visc = (-va * mu * cbar + vb * mu * mu) / rhobar;
-        // Axisymmetric: the mean area density η̄ = ρ̄ r̄ in place of ρ̄.
-        if constexpr (Axi) pi_visc /= std::max(0.5 * (pi.x + std::abs(pj.x)), kAxisRadiusFloor * hij);
-      }
+      // Artificial viscosity, with the mean area density η̄ = ρ̄ r̄ in place of ρ̄.
+      double pi_visc = artificial_viscosity(pi, pj, hij, r2, vdotx, visc);
+      if (pi_visc != 0.0) pi_visc /= std::max(0.5 * (pi.x + std::abs(pj.x)), kAxisRadiusFloor * hij);
 
       const bool continuum = bonded_row[pj.group] != 0;
       double tx, ty;  // m_j (σ_i/ρ_i² + σ_j/ρ_j² − Π δ) · ∇_i W, eq. (2)
-      if (continuum && !(pi.broken | pj.broken)) {
+      if (continuum && !((pi.broken | pj.broken) & kPackedBroken)) {
         double axx = pi.sxx + pj.sxx - pi_visc;
         double ayy = pi.syy + pj.syy - pi_visc;
         double axy = pi.sxy + pj.sxy;
@@ -113,11 +114,7 @@ std::uint64_t pair_loop(const ParticleSet& ps, const NeighborGrid& grid,
         // pressure only. Separate bodies interact only while approaching;
         // failed material of one body pushes whenever it is compressed.
         if (!continuum) {
-          double sdx = si.x - sj.x;
-          if constexpr (Periodic) {
-            if (sdx > half_period) sdx -= period;
-            else if (sdx < -half_period) sdx += period;
-          }
+          const double sdx = si.x - sj.x;
           if ((si.vx - sj.vx) * sdx + (si.vy - sj.vy) * (si.y - sj.y) >= 0.0) return;
         }
         const double a = -(pi.pc + pj.pc) - pi_visc;
@@ -126,7 +123,7 @@ std::uint64_t pair_loop(const ParticleSet& ps, const NeighborGrid& grid,
         if constexpr (kMirror) own_mirror_x -= pj.mass * pi.pc * gx;
       }
       ax += tx; ay += ty;
-      if constexpr (Axi) nxx -= pj.volume * dx * gx;
+      nxx -= pj.volume * dx * gx;
       drho += pj.volume * vdotx * F;              // eq. (1)
       de -= 0.5 * (dvx * tx + dvy * ty);          // eq. (3)
     };
@@ -136,7 +133,7 @@ std::uint64_t pair_loop(const ParticleSet& ps, const NeighborGrid& grid,
         interact(packed[kj], sw[kj], Fix ? stress_fix[kj] : kNone, std::false_type{});
     });
 
-    if constexpr (Axi) {
+    {
       // The mirror images across the axis: the neighbours of (−x_i, y_i),
       // reflected (x, u_x and σ_xy change sign), i's own image included.
       grid.for_each_candidate_range(-pi.x, pi.y, pi.h, [&](std::uint32_t begin, std::uint32_t end) {
@@ -183,6 +180,159 @@ std::uint64_t pair_loop(const ParticleSet& ps, const NeighborGrid& grid,
     out.dvx[i] = ax; out.dvy[i] = ay; out.de[i] = de;
     out.Lxx[i] = lxx; out.Lxy[i] = lxy; out.Lyx[i] = lyx; out.Lyy[i] = lyy;
     pair_count += local_pairs;
+  }
+  return pair_count;
+}
+
+
+// The plane pair loop visits each pair once, from the first of the two in
+// cell order, and adds its terms to both: the pair's bracket of eq. (2), its
+// kernel gradient and its viscosity are the same seen from either side (∇_j W
+// = −∇_i W), so half the work of a gather. The second particle's sums go to
+// the visiting thread's own array (no atomics); one pass then adds the
+// threads' arrays in thread order, so a run is reproducible for a given
+// thread count (the order of the sums, hence the rounding, depends on it).
+template <bool Periodic, bool Fix>
+std::uint64_t pair_loop_plane(const ParticleSet& ps, const NeighborGrid& grid,
+                              const std::vector<PackedParticle>& packed,
+                              const std::vector<PairForces::SwitchState>& sw, const InteractionTable& table,
+                              const ViscositySettings& visc, Derivatives& out,
+                              const ArtificialStress* stress_fix, double as_w0, std::vector<PairSums>& acc) {
+  const auto& order = grid.order();
+  const std::size_t n = order.size();
+  const double period = grid.period();
+  const double half_period = 0.5 * period;
+  const std::uint8_t* bonded = table.bonded.data();
+  const int ngroups = table.groups;
+  std::uint64_t pair_count = 0;
+  acc.resize(static_cast<std::size_t>(omp_get_max_threads()) * n);
+
+#pragma omp parallel reduction(+ : pair_count)
+  {
+    const int team = omp_get_num_threads();
+    PairSums* mine = acc.data() + static_cast<std::size_t>(omp_get_thread_num()) * n;
+    std::fill(mine, mine + n, PairSums{});
+#pragma omp barrier
+    // Static chunks: the same pairs land in the same thread's array every
+    // evaluation (dynamic scheduling would change the order of the sums).
+#pragma omp for schedule(static, 256)
+    for (std::size_t k = 0; k < n; ++k) {
+      const PackedParticle& pi = packed[k];
+      // A sleeping (kInactive) particle keeps zero rates: it is at rest and
+      // unstressed, and its waker (solver/cases/paper_setup.h) activates it
+      // before any moving particle comes within a kernel support
+      // (docs/walls.md). It still counts in its active neighbours' sums.
+      const bool i_active = !(pi.broken & kPackedInactive);
+      const std::uint8_t* bonded_row = bonded + static_cast<std::size_t>(pi.group) * ngroups;
+      const PairForces::SwitchState& si = sw[k];
+      static constexpr ArtificialStress kNone{0.0, 0.0, 0.0};
+      const ArtificialStress& ri = Fix ? stress_fix[k] : kNone;
+      PairSums own{};
+      std::uint64_t local_pairs = 0;
+
+      grid.for_each_candidate_range(pi.x, pi.y, pi.h, [&](std::uint32_t begin, std::uint32_t end) {
+        for (std::uint32_t kj = std::max<std::uint32_t>(begin, static_cast<std::uint32_t>(k) + 1); kj < end; ++kj) {
+          const PackedParticle& pj = packed[kj];
+          const bool j_active = !(pj.broken & kPackedInactive);
+          if (!(i_active | j_active)) continue;
+          double dx = pi.x - pj.x;
+          if constexpr (Periodic) {
+            if (dx > half_period) dx -= period;
+            else if (dx < -half_period) dx += period;
+          }
+          const double dy = pi.y - pj.y;
+          const double r2 = dx * dx + dy * dy;
+          const double hij = 0.5 * (pi.h + pj.h);
+          if (r2 >= 4.0 * hij * hij || r2 <= 1e-24 * hij * hij) continue;  // outside support, or coincident
+          local_pairs += static_cast<unsigned>(i_active) + static_cast<unsigned>(j_active);  // as the gather counts
+          const double r = std::sqrt(r2);
+          const double F = kernel::gradient_factor(r, hij);  // ∇_i W_ij = F (x_i − x_j) = −∇_j W_ij
+          const double gx = F * dx, gy = F * dy;
+          const double dvx = pi.vx - pj.vx, dvy = pi.vy - pj.vy;
+          const double vdotx = dvx * dx + dvy * dy;  // the same for j: (u_j − u_i)·(x_j − x_i)
+
+          const double pi_visc = artificial_viscosity(pi, pj, hij, r2, vdotx, visc);
+
+          const bool continuum = bonded_row[pj.group] != 0;
+          double bx, by;  // (σ_i/ρ_i² + σ_j/ρ_j² − Π δ) · ∇_i W, eq. (2): i gets m_j ×, j gets −m_i ×
+          bool gradient = false;
+          if (continuum && !((pi.broken | pj.broken) & kPackedBroken)) {
+            double axx = pi.sxx + pj.sxx - pi_visc;
+            double ayy = pi.syy + pj.syy - pi_visc;
+            double axy = pi.sxy + pj.sxy;
+            if constexpr (Fix) {  // the artificial stress, f⁴ (R_i + R_j)
+              const ArtificialStress& rj = stress_fix[kj];
+              const double f = kernel::W(r, hij) * hij * hij * as_w0;
+              const double f2 = f * f;
+              const double fn = f2 * f2;
+              axx += (ri.xx + rj.xx) * fn;
+              ayy += (ri.yy + rj.yy) * fn;
+              axy += (ri.xy + rj.xy) * fn;
+            }
+            bx = axx * gx + axy * gy;
+            by = axy * gx + ayy * gy;
+            gradient = true;
+          } else {
+            // Contact (Figure 2), or material that has failed: positive
+            // pressure only. Separate bodies interact only while approaching;
+            // failed material of one body pushes whenever it is compressed.
+            if (!continuum) {
+              const PairForces::SwitchState& sj = sw[kj];
+              double sdx = si.x - sj.x;
+              if constexpr (Periodic) {
+                if (sdx > half_period) sdx -= period;
+                else if (sdx < -half_period) sdx += period;
+              }
+              if ((si.vx - sj.vx) * sdx + (si.vy - sj.vy) * (si.y - sj.y) >= 0.0) continue;
+            }
+            const double a = -(pi.pc + pj.pc) - pi_visc;
+            bx = a * gx;
+            by = a * gy;
+          }
+          if (i_active) {
+            const double tx = pj.mass * bx, ty = pj.mass * by;
+            own.ax += tx; own.ay += ty;
+            own.drho += pj.volume * vdotx * F;        // eq. (1)
+            own.de -= 0.5 * (dvx * tx + dvy * ty);    // eq. (3)
+            if (gradient) {  // L^{αβ} = Σ V_j (u_j − u_i)^α ∂_β W, eqs. (9)-(10)
+              own.lxx -= pj.volume * dvx * gx; own.lxy -= pj.volume * dvx * gy;
+              own.lyx -= pj.volume * dvy * gx; own.lyy -= pj.volume * dvy * gy;
+            }
+          }
+          if (j_active) {
+            PairSums& o = mine[kj];
+            const double tx = -pi.mass * bx, ty = -pi.mass * by;
+            o.ax += tx; o.ay += ty;
+            o.drho += pi.volume * vdotx * F;
+            o.de += 0.5 * (dvx * tx + dvy * ty);      // u_j − u_i = −(u_i − u_j)
+            if (gradient) {  // (u_i − u_j)^α (∇_j W)^β = (u_i − u_j)^α (−∇_i W)^β
+              o.lxx -= pi.volume * dvx * gx; o.lxy -= pi.volume * dvx * gy;
+              o.lyx -= pi.volume * dvy * gx; o.lyy -= pi.volume * dvy * gy;
+            }
+          }
+        }
+      });
+      if (i_active) {
+        PairSums& o = mine[k];
+        o.drho += own.drho; o.ax += own.ax; o.ay += own.ay; o.de += own.de;
+        o.lxx += own.lxx; o.lxy += own.lxy; o.lyx += own.lyx; o.lyy += own.lyy;
+      }
+      pair_count += local_pairs;
+    }
+    // (the implicit barrier of the loop above: every thread's sums are complete)
+#pragma omp for schedule(static)
+    for (std::size_t k = 0; k < n; ++k) {
+      PairSums sum = acc[k];
+      for (int t = 1; t < team; ++t) {
+        const PairSums& o = acc[static_cast<std::size_t>(t) * n + k];
+        sum.drho += o.drho; sum.ax += o.ax; sum.ay += o.ay; sum.de += o.de;
+        sum.lxx += o.lxx; sum.lxy += o.lxy; sum.lyx += o.lyx; sum.lyy += o.lyy;
+      }
+      const std::uint32_t i = order[k];
+      out.drho[i] = packed[k].rho * sum.drho;
+      out.dvx[i] = sum.ax; out.dvy[i] = sum.ay; out.de[i] = sum.de;
+      out.Lxx[i] = sum.lxx; out.Lxy[i] = sum.lxy; out.Lyx[i] = sum.lyx; out.Lyy[i] = sum.lyy;
+    }
   }
   return pair_count;
 }
@@ -248,21 +398,25 @@ void PairForces::evaluate(const ParticleSet& ps, const NeighborGrid& grid,
     }
     q.c = ps.c[i]; q.h = ps.h[i]; q.rho = rho;
     q.group = ps.layer[i];
-    q.broken = (ps.flags[i] & (kFailed | kMelted)) ? 1 : 0;
+    q.broken = ((ps.flags[i] & (kFailed | kMelted)) ? kPackedBroken : 0) |
+               ((ps.flags[i] & kInactive) ? kPackedInactive : 0);
     switch_[k] = {sx[i], sy[i], svx[i], svy[i]};
   }
   const ArtificialStress* rfix = as_eps > 0.0 ? stress_fix_.data() : nullptr;
   // The artificial stress is a template switch, so that without it the pair
   // loop is the same code as before it existed.
-  auto run = [&](auto periodic, auto axisymmetric, auto fix) {
-    return pair_loop<decltype(periodic)::value, decltype(axisymmetric)::value, decltype(fix)::value>(
-        ps, grid, packed_, switch_, table, visc, out, rfix, as_w0);
+  auto axisymmetric = [&](auto fix) {
+    return pair_loop_axisymmetric<decltype(fix)::value>(ps, grid, packed_, switch_, table, visc, out, rfix, as_w0);
+  };
+  auto plane = [&](auto periodic, auto fix) {
+    return pair_loop_plane<decltype(periodic)::value, decltype(fix)::value>(ps, grid, packed_, switch_, table,
+                                                                            visc, out, rfix, as_w0, sums_);
   };
   using T = std::true_type;
   using F = std::false_type;
-  if (axi) pairs_ = rfix ? run(F{}, T{}, T{}) : run(F{}, T{}, F{});
-  else if (grid.periodic_x()) pairs_ = rfix ? run(T{}, F{}, T{}) : run(T{}, F{}, F{});
-  else pairs_ = rfix ? run(F{}, F{}, T{}) : run(F{}, F{}, F{});
+  if (axi) pairs_ = rfix ? axisymmetric(T{}) : axisymmetric(F{});
+  else if (grid.periodic_x()) pairs_ = rfix ? plane(T{}, T{}) : plane(T{}, F{});
+  else pairs_ = rfix ? plane(F{}, T{}) : plane(F{}, F{});
 }
 
 }  // namespace whipple::solver

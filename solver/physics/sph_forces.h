@@ -1,9 +1,12 @@
 #pragma once
 // The pair loop: continuity (1), momentum (2) and energy (3) with the
 // artificial viscosity (4)-(6), and the SPH velocity gradient from which the
-// strain-rate (9) and rotation-rate (10) tensors follow. One gather pass over
-// the cell-sorted particles; each particle accumulates only its own sums, so
-// the loop needs no atomics and its result does not depend on thread count.
+// strain-rate (9) and rotation-rate (10) tensors follow, over the
+// cell-sorted particles. In plane strain each pair is evaluated once and
+// adds to both particles (per-thread sums, no atomics; a run is reproducible
+// for a given thread count, docs/performance.md "One visit per pair"). The
+// axisymmetric loop gathers: each particle accumulates only its own sums,
+// its mirror images' and ring terms included.
 #include <cstdint>
 #include <vector>
 
@@ -33,7 +36,17 @@ struct PackedParticle {
   double pc;                     // max(P, 0)/ρ², for contact and failed pairs †
   double c, h, rho;
   std::int32_t group;            // contact group (layer)
-  std::int32_t broken;           // 1 if failed or melted: compression only
+  std::int32_t broken;           // kPackedBroken | kPackedInactive bits
+};
+// PackedParticle::broken: failed or melted (compression only); sleeping
+// (kInactive: keeps zero rates, counts in its neighbours' sums).
+constexpr std::int32_t kPackedBroken = 1, kPackedInactive = 2;
+
+// One particle's pair sums in the plane loop: Σ V_j (u_i − u_j)·(x_i − x_j) F
+// (× ρ_i gives ρ̇), u̇, ė and the velocity gradient L.
+struct alignas(64) PairSums {
+  double drho = 0, ax = 0, ay = 0, de = 0;
+  double lxx = 0, lxy = 0, lyx = 0, lyy = 0;
 };
 
 // Monaghan's artificial stress R/ρ² of one particle (ArtificialStressSettings),
@@ -73,6 +86,7 @@ class PairForces {
   std::vector<PackedParticle> packed_;
   std::vector<SwitchState> switch_;  // cell order, read only by contact pairs
   std::vector<ArtificialStress> stress_fix_;  // cell order, when ε > 0
+  std::vector<PairSums> sums_;  // plane loop: one array per thread, cell order
   std::uint64_t pairs_ = 0;
 };
 
