@@ -188,16 +188,31 @@ std::uint64_t pair_loop_axisymmetric(const ParticleSet& ps, const NeighborGrid& 
 // The plane pair loop visits each pair once, from the first of the two in
 // cell order, and adds its terms to both: the pair's bracket of eq. (2), its
 // kernel gradient and its viscosity are the same seen from either side (∇_j W
-// = −∇_i W), so half the work of a gather. The second particle's sums go to
-// the visiting thread's own array (no atomics); one pass then adds the
-// threads' arrays in thread order, so a run is reproducible for a given
-// thread count (the order of the sums, hence the rounding, depends on it).
+// = −∇_i W), so half the work of a gather. Each thread takes one contiguous
+// block of the cell order (balanced by PlaneBlocks' weights) and adds the
+// second particle's terms straight into the shared sums where that particle
+// is in its own block; for one beyond it (the next rows of cells, another
+// grid level) the terms go to the thread's spill list for that block, which
+// the block's own thread adds after the loop, in thread order. So there are
+// no atomics, memory beyond the sums grows with the block boundaries, not
+// with the thread count, and a run is reproducible for a given thread count
+// (the order of the sums, hence the rounding, depends on it).
+// A fresh entry of thread t's spill list for the block that holds
+// cell-order index kj (beyond t's own block); out of line, the rare path.
+[[gnu::noinline]] PairSums& spill_slot(std::vector<std::vector<PairSpill>>& spills,
+                                       const std::vector<std::size_t>& start, int t, int team, std::size_t kj) {
+  const int block = static_cast<int>(std::upper_bound(start.begin(), start.end(), kj) - start.begin()) - 1;
+  auto& list = spills[static_cast<std::size_t>(t) * team + block];
+  list.push_back({kj, PairSums{}});
+  return list.back().sums;
+}
+
 template <bool Periodic, bool Fix>
 std::uint64_t pair_loop_plane(const ParticleSet& ps, const NeighborGrid& grid,
                               const std::vector<PackedParticle>& packed,
                               const std::vector<PairForces::SwitchState>& sw, const InteractionTable& table,
                               const ViscositySettings& visc, Derivatives& out,
-                              const ArtificialStress* stress_fix, double as_w0, std::vector<PairSums>& acc) {
+                              const ArtificialStress* stress_fix, double as_w0, PlaneScratch& scratch) {
   const auto& order = grid.order();
   const std::size_t n = order.size();
   const double period = grid.period();
@@ -205,129 +220,160 @@ std::uint64_t pair_loop_plane(const ParticleSet& ps, const NeighborGrid& grid,
   const std::uint8_t* bonded = table.bonded.data();
   const int ngroups = table.groups;
   std::uint64_t pair_count = 0;
-  acc.resize(static_cast<std::size_t>(omp_get_max_threads()) * n);
+  std::vector<PairSums>& acc = scratch.sums;
+  acc.resize(n);
+  std::vector<std::size_t>& start = scratch.block_start;
+  std::vector<std::vector<PairSpill>>& spills = scratch.spills;
 
 #pragma omp parallel reduction(+ : pair_count)
   {
     const int team = omp_get_num_threads();
-    PairSums* mine = acc.data() + static_cast<std::size_t>(omp_get_thread_num()) * n;
-    std::fill(mine, mine + n, PairSums{});
-#pragma omp barrier
-    // Static chunks: the same pairs land in the same thread's array every
-    // evaluation (dynamic scheduling would change the order of the sums).
-#pragma omp for schedule(static, 256)
-    for (std::size_t k = 0; k < n; ++k) {
-      const PackedParticle& pi = packed[k];
-      // A sleeping (kInactive) particle keeps zero rates: it is at rest and
-      // unstressed, and its waker (solver/cases/paper_setup.h) activates it
-      // before any moving particle comes within a kernel support
-      // (docs/walls.md). It still counts in its active neighbours' sums.
-      const bool i_active = !(pi.broken & kPackedInactive);
-      const std::uint8_t* bonded_row = bonded + static_cast<std::size_t>(pi.group) * ngroups;
-      const PairForces::SwitchState& si = sw[k];
-      static constexpr ArtificialStress kNone{0.0, 0.0, 0.0};
-      const ArtificialStress& ri = Fix ? stress_fix[k] : kNone;
-      PairSums own{};
-      std::uint64_t local_pairs = 0;
-
-      grid.for_each_candidate_range(pi.x, pi.y, pi.h, [&](std::uint32_t begin, std::uint32_t end) {
-        for (std::uint32_t kj = std::max<std::uint32_t>(begin, static_cast<std::uint32_t>(k) + 1); kj < end; ++kj) {
-          const PackedParticle& pj = packed[kj];
-          const bool j_active = !(pj.broken & kPackedInactive);
-          if (!(i_active | j_active)) continue;
-          double dx = pi.x - pj.x;
-          if constexpr (Periodic) {
-            if (dx > half_period) dx -= period;
-            else if (dx < -half_period) dx += period;
-          }
-          const double dy = pi.y - pj.y;
-          const double r2 = dx * dx + dy * dy;
-          const double hij = 0.5 * (pi.h + pj.h);
-          if (r2 >= 4.0 * hij * hij || r2 <= 1e-24 * hij * hij) continue;  // outside support, or coincident
-          local_pairs += static_cast<unsigned>(i_active) + static_cast<unsigned>(j_active);  // as the gather counts
-          const double r = std::sqrt(r2);
-          const double F = kernel::gradient_factor(r, hij);  // ∇_i W_ij = F (x_i − x_j) = −∇_j W_ij
-          const double gx = F * dx, gy = F * dy;
-          const double dvx = pi.vx - pj.vx, dvy = pi.vy - pj.vy;
-          const double vdotx = dvx * dx + dvy * dy;  // the same for j: (u_j − u_i)·(x_j − x_i)
-
-          const double pi_visc = artificial_viscosity(pi, pj, hij, r2, vdotx, visc);
-
-          const bool continuum = bonded_row[pj.group] != 0;
-          double bx, by;  // (σ_i/ρ_i² + σ_j/ρ_j² − Π δ) · ∇_i W, eq. (2): i gets m_j ×, j gets −m_i ×
-          bool gradient = false;
-          if (continuum && !((pi.broken | pj.broken) & kPackedBroken)) {
-            double axx = pi.sxx + pj.sxx - pi_visc;
-            double ayy = pi.syy + pj.syy - pi_visc;
-            double axy = pi.sxy + pj.sxy;
-            if constexpr (Fix) {  // the artificial stress, f⁴ (R_i + R_j)
-              const ArtificialStress& rj = stress_fix[kj];
-              const double f = kernel::W(r, hij) * hij * hij * as_w0;
-              const double f2 = f * f;
-              const double fn = f2 * f2;
-              axx += (ri.xx + rj.xx) * fn;
-              ayy += (ri.yy + rj.yy) * fn;
-              axy += (ri.xy + rj.xy) * fn;
-            }
-            bx = axx * gx + axy * gy;
-            by = axy * gx + ayy * gy;
-            gradient = true;
-          } else {
-            // Contact (Figure 2), or material that has failed: positive
-            // pressure only. Separate bodies interact only while approaching;
-            // failed material of one body pushes whenever it is compressed.
-            if (!continuum) {
-              const PairForces::SwitchState& sj = sw[kj];
-              double sdx = si.x - sj.x;
-              if constexpr (Periodic) {
-                if (sdx > half_period) sdx -= period;
-                else if (sdx < -half_period) sdx += period;
-              }
-              if ((si.vx - sj.vx) * sdx + (si.vy - sj.vy) * (si.y - sj.y) >= 0.0) continue;
-            }
-            const double a = -(pi.pc + pj.pc) - pi_visc;
-            bx = a * gx;
-            by = a * gy;
-          }
-          if (i_active) {
-            const double tx = pj.mass * bx, ty = pj.mass * by;
-            own.ax += tx; own.ay += ty;
-            own.drho += pj.volume * vdotx * F;        // eq. (1)
-            own.de -= 0.5 * (dvx * tx + dvy * ty);    // eq. (3)
-            if (gradient) {  // L^{αβ} = Σ V_j (u_j − u_i)^α ∂_β W, eqs. (9)-(10)
-              own.lxx -= pj.volume * dvx * gx; own.lxy -= pj.volume * dvx * gy;
-              own.lyx -= pj.volume * dvy * gx; own.lyy -= pj.volume * dvy * gy;
-            }
-          }
-          if (j_active) {
-            PairSums& o = mine[kj];
-            const double tx = -pi.mass * bx, ty = -pi.mass * by;
-            o.ax += tx; o.ay += ty;
-            o.drho += pi.volume * vdotx * F;
-            o.de += 0.5 * (dvx * tx + dvy * ty);      // u_j − u_i = −(u_i − u_j)
-            if (gradient) {  // (u_i − u_j)^α (∇_j W)^β = (u_i − u_j)^α (−∇_i W)^β
-              o.lxx -= pi.volume * dvx * gx; o.lxy -= pi.volume * dvx * gy;
-              o.lyx -= pi.volume * dvy * gx; o.lyy -= pi.volume * dvy * gy;
-            }
-          }
+    const int t = omp_get_thread_num();
+#pragma omp single
+    {
+      // Blocks of equal weight: a particle awake counts 1, a sleeping one
+      // (which only scans for awake neighbours beyond it) a quarter.
+      start.assign(static_cast<std::size_t>(team) + 1, n);
+      start[0] = 0;
+      if (team > 1) {
+        auto weight = [&](std::size_t k) { return (packed[k].broken & kPackedInactive) ? 0.25 : 1.0; };
+        double total = 0;
+        for (std::size_t k = 0; k < n; ++k) total += weight(k);
+        double run = 0;
+        int next = 1;
+        for (std::size_t k = 0; k < n && next < team; ++k) {
+          run += weight(k);
+          while (next < team && run >= total * next / team) start[next++] = k + 1;
         }
-      });
-      if (i_active) {
-        PairSums& o = mine[k];
-        o.drho += own.drho; o.ax += own.ax; o.ay += own.ay; o.de += own.de;
-        o.lxx += own.lxx; o.lxy += own.lxy; o.lyx += own.lyx; o.lyy += own.lyy;
       }
-      pair_count += local_pairs;
+      spills.resize(static_cast<std::size_t>(team) * team);
     }
-    // (the implicit barrier of the loop above: every thread's sums are complete)
-#pragma omp for schedule(static)
-    for (std::size_t k = 0; k < n; ++k) {
-      PairSums sum = acc[k];
-      for (int t = 1; t < team; ++t) {
-        const PairSums& o = acc[static_cast<std::size_t>(t) * n + k];
-        sum.drho += o.drho; sum.ax += o.ax; sum.ay += o.ay; sum.de += o.de;
-        sum.lxx += o.lxx; sum.lxy += o.lxy; sum.lyx += o.lyx; sum.lyy += o.lyy;
+    const std::size_t lo = start[t], hi = start[t + 1];
+    // Local pointers: the out-of-line spill_slot cannot change them, so the
+    // loop need not reload them after each pair.
+    PairSums* const sums = acc.data();
+    std::fill(acc.begin() + lo, acc.begin() + hi, PairSums{});
+    for (int u = 0; u < team; ++u) spills[static_cast<std::size_t>(t) * team + u].clear();
+    const PackedParticle* const pk = packed.data();
+    // The block's pairs; with one thread nothing spills, and the loop is
+    // compiled without the out-of-line call (which costs a single-thread
+    // evaluation 3.5 %: the registers it would clobber).
+    auto block = [&](auto spill_tag) {
+      constexpr bool kSpill = decltype(spill_tag)::value;
+      for (std::size_t k = lo; k < hi; ++k) {
+        // Copies, not references, of i's data: locals that spill_slot cannot
+        // reach stay in registers across the pairs.
+        const PackedParticle pi = pk[k];
+        // A sleeping (kInactive) particle keeps zero rates: it is at rest and
+        // unstressed, and its waker (solver/cases/paper_setup.h) activates it
+        // before any moving particle comes within a kernel support
+        // (docs/walls.md). It still counts in its active neighbours' sums.
+        const bool i_active = !(pi.broken & kPackedInactive);
+        const std::uint8_t* bonded_row = bonded + static_cast<std::size_t>(pi.group) * ngroups;
+        const PairForces::SwitchState si = sw[k];
+        const ArtificialStress ri = Fix ? stress_fix[k] : ArtificialStress{0.0, 0.0, 0.0};
+        PairSums own{};
+        std::uint64_t local_pairs = 0;
+
+        grid.for_each_candidate_range(pi.x, pi.y, pi.h, [&](std::uint32_t begin, std::uint32_t end) {
+          for (std::uint32_t kj = std::max<std::uint32_t>(begin, static_cast<std::uint32_t>(k) + 1); kj < end; ++kj) {
+            const PackedParticle& pj = pk[kj];
+            const bool j_active = !(pj.broken & kPackedInactive);
+            if (!(i_active | j_active)) continue;
+            double dx = pi.x - pj.x;
+            if constexpr (Periodic) {
+              if (dx > half_period) dx -= period;
+              else if (dx < -half_period) dx += period;
+            }
+            const double dy = pi.y - pj.y;
+            const double r2 = dx * dx + dy * dy;
+            const double hij = 0.5 * (pi.h + pj.h);
+            if (r2 >= 4.0 * hij * hij || r2 <= 1e-24 * hij * hij) continue;  // outside support, or coincident
+            local_pairs += static_cast<unsigned>(i_active) + static_cast<unsigned>(j_active);  // as the gather counts
+            const double r = std::sqrt(r2);
+            const double F = kernel::gradient_factor(r, hij);  // ∇_i W_ij = F (x_i − x_j) = −∇_j W_ij
+            const double gx = F * dx, gy = F * dy;
+            const double dvx = pi.vx - pj.vx, dvy = pi.vy - pj.vy;
+            const double vdotx = dvx * dx + dvy * dy;  // the same for j: (u_j − u_i)·(x_j − x_i)
+
+            const double pi_visc = artificial_viscosity(pi, pj, hij, r2, vdotx, visc);
+
+            const bool continuum = bonded_row[pj.group] != 0;
+            // (σ_i/ρ_i² + σ_j/ρ_j² − Π δ) · ∇_i W, eq. (2): i gets m_j ×, j gets −m_i ×
+            double bx, by;
+            bool gradient = false;
+            if (continuum && !((pi.broken | pj.broken) & kPackedBroken)) {
+              double axx = pi.sxx + pj.sxx - pi_visc;
+              double ayy = pi.syy + pj.syy - pi_visc;
+              double axy = pi.sxy + pj.sxy;
+              if constexpr (Fix) {  // the artificial stress, f⁴ (R_i + R_j)
+                const ArtificialStress& rj = stress_fix[kj];
+                const double f = kernel::W(r, hij) * hij * hij * as_w0;
+                const double f2 = f * f;
+                const double fn = f2 * f2;
+                axx += (ri.xx + rj.xx) * fn;
+                ayy += (ri.yy + rj.yy) * fn;
+                axy += (ri.xy + rj.xy) * fn;
+              }
+              bx = axx * gx + axy * gy;
+              by = axy * gx + ayy * gy;
+              gradient = true;
+            } else {
+              // Contact (Figure 2), or material that has failed: positive
+              // pressure only. Separate bodies interact only while approaching;
+              // failed material of one body pushes whenever it is compressed.
+              if (!continuum) {
+                const PairForces::SwitchState& sj = sw[kj];
+                double sdx = si.x - sj.x;
+                if constexpr (Periodic) {
+                  if (sdx > half_period) sdx -= period;
+                  else if (sdx < -half_period) sdx += period;
+                }
+                if ((si.vx - sj.vx) * sdx + (si.vy - sj.vy) * (si.y - sj.y) >= 0.0) continue;
+              }
+              const double a = -(pi.pc + pj.pc) - pi_visc;
+              bx = a * gx;
+              by = a * gy;
+            }
+            if (i_active) {
+              const double tx = pj.mass * bx, ty = pj.mass * by;
+              own.ax += tx; own.ay += ty;
+              own.drho += pj.volume * vdotx * F;        // eq. (1)
+              own.de -= 0.5 * (dvx * tx + dvy * ty);    // eq. (3)
+              if (gradient) {  // L^{αβ} = Σ V_j (u_j − u_i)^α ∂_β W, eqs. (9)-(10)
+                own.lxx -= pj.volume * dvx * gx; own.lxy -= pj.volume * dvx * gy;
+                own.lyx -= pj.volume * dvy * gx; own.lyy -= pj.volume * dvy * gy;
+              }
+            }
+            if (j_active) {
+              PairSums* slot = sums + kj;
+              if constexpr (kSpill) {
+                if (kj >= hi) slot = &spill_slot(spills, start, t, team, kj);
+              }
+              PairSums& o = *slot;
+              const double tx = -pi.mass * bx, ty = -pi.mass * by;
+              o.ax += tx; o.ay += ty;
+              o.drho += pi.volume * vdotx * F;
+              o.de += 0.5 * (dvx * tx + dvy * ty);      // u_j − u_i = −(u_i − u_j)
+              if (gradient) {  // (u_i − u_j)^α (∇_j W)^β = (u_i − u_j)^α (−∇_i W)^β
+                o.lxx -= pi.volume * dvx * gx; o.lxy -= pi.volume * dvx * gy;
+                o.lyx -= pi.volume * dvy * gx; o.lyy -= pi.volume * dvy * gy;
+              }
+            }
+          }
+        });
+        if (i_active) acc[k] += own;
+        pair_count += local_pairs;
       }
+    };
+    if (team > 1) block(std::true_type{});
+    else block(std::false_type{});
+#pragma omp barrier
+    // The other threads' terms for this block, in thread order.
+    for (int from = 0; from < t; ++from)
+      for (const PairSpill& sp : spills[static_cast<std::size_t>(from) * team + t]) acc[sp.k] += sp.sums;
+    for (std::size_t k = lo; k < hi; ++k) {
+      const PairSums& sum = acc[k];
       const std::uint32_t i = order[k];
       out.drho[i] = packed[k].rho * sum.drho;
       out.dvx[i] = sum.ax; out.dvy[i] = sum.ay; out.de[i] = sum.de;
@@ -410,7 +456,7 @@ void PairForces::evaluate(const ParticleSet& ps, const NeighborGrid& grid,
   };
   auto plane = [&](auto periodic, auto fix) {
     return pair_loop_plane<decltype(periodic)::value, decltype(fix)::value>(ps, grid, packed_, switch_, table,
-                                                                            visc, out, rfix, as_w0, sums_);
+                                                                            visc, out, rfix, as_w0, plane_);
   };
   using T = std::true_type;
   using F = std::false_type;

@@ -3,8 +3,9 @@
 // artificial viscosity (4)-(6), and the SPH velocity gradient from which the
 // strain-rate (9) and rotation-rate (10) tensors follow, over the
 // cell-sorted particles. In plane strain each pair is evaluated once and
-// adds to both particles (per-thread sums, no atomics; a run is reproducible
-// for a given thread count, docs/performance.md "One visit per pair"). The
+// adds to both particles (one block of the cell order per thread, no atomics;
+// a run is reproducible for a given thread count, docs/performance.md "One
+// visit per pair"). The
 // axisymmetric loop gathers: each particle accumulates only its own sums,
 // its mirror images' and ring terms included.
 #include <cstdint>
@@ -44,9 +45,27 @@ constexpr std::int32_t kPackedBroken = 1, kPackedInactive = 2;
 
 // One particle's pair sums in the plane loop: Σ V_j (u_i − u_j)·(x_i − x_j) F
 // (× ρ_i gives ρ̇), u̇, ė and the velocity gradient L.
-struct alignas(64) PairSums {
+struct alignas(64) PairSums {  // one cache line
   double drho = 0, ax = 0, ay = 0, de = 0;
   double lxx = 0, lxy = 0, lyx = 0, lyy = 0;
+  PairSums& operator+=(const PairSums& o) {
+    drho += o.drho; ax += o.ax; ay += o.ay; de += o.de;
+    lxx += o.lxx; lxy += o.lxy; lyx += o.lyx; lyy += o.lyy;
+    return *this;
+  }
+};
+// One pair's terms for a particle in another thread's block.
+struct PairSpill {
+  std::size_t k;  // cell-order index
+  PairSums sums;
+};
+// The plane loop's working memory, kept between evaluations: the sums in
+// cell order, each thread's block [block_start[t], block_start[t + 1]), and
+// spills[t × team + u], thread t's terms for block u.
+struct PlaneScratch {
+  std::vector<PairSums> sums;
+  std::vector<std::size_t> block_start;
+  std::vector<std::vector<PairSpill>> spills;
 };
 
 // Monaghan's artificial stress R/ρ² of one particle (ArtificialStressSettings),
@@ -86,7 +105,7 @@ class PairForces {
   std::vector<PackedParticle> packed_;
   std::vector<SwitchState> switch_;  // cell order, read only by contact pairs
   std::vector<ArtificialStress> stress_fix_;  // cell order, when ε > 0
-  std::vector<PairSums> sums_;  // plane loop: one array per thread, cell order
+  PlaneScratch plane_;
   std::uint64_t pairs_ = 0;
 };
 

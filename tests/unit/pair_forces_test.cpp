@@ -2,8 +2,9 @@
 // per pair") against a direct O(n²) gather of eqs. (1)-(6) and (9)-(10): a
 // jittered block of two contact groups, smoothing lengths over two grid
 // levels, failed particles, sleeping ones and random velocities and
-// stresses. Each particle's rates must be the gather's to rounding, on one
-// thread and on two; a sleeping particle keeps zero rates; and without
+// stresses. Each particle's rates must be the gather's to rounding, on 1 to
+// 4 threads (each thread's block spilling terms into the others'); a
+// sleeping particle keeps zero rates; and without
 // sleepers the pair terms conserve momentum and energy exactly (each pair's
 // force on j is minus its force on i), so Σ m u̇ and Σ m (ė + u·u̇) vanish
 // to rounding.
@@ -197,10 +198,13 @@ TEST(PairForces, OneVisitPerPairGivesTheDirectGathersRates) {
       SCOPED_TRACE(testing::Message() << "periodic " << periodic << ", artificial stress " << eps);
       const Block b = make_block(true, 17);
       const Rates ref = direct_gather(b, periodic, eps);
-      for (const int threads : {1, 2}) {
+      for (const int threads : {1, 2, 3, 4}) {
         const Rates got = pair_loop(b, periodic, eps, threads);
         // Sums of ~20 terms in another order: rounding, ~1e-15 of the largest.
         EXPECT_LT(worst_difference(got, ref), 1e-12) << threads << " thread(s)";
+        if (threads == 1) continue;
+        // Other thread counts sum in another order: equal to rounding, not to the bit.
+        EXPECT_LT(worst_difference(got, pair_loop(b, periodic, eps, 1)), 1e-13) << threads;
         EXPECT_EQ(got.pairs, ref.pairs);  // i's pairs within the support, i awake
         // A sleeping particle keeps zero rates, though its neighbours feel it.
         for (std::size_t i = 0; i < b.ps.size(); ++i)
@@ -215,7 +219,7 @@ TEST(PairForces, OneVisitPerPairGivesTheDirectGathersRates) {
 
 TEST(PairForces, PairTermsConserveMomentumAndEnergy) {
   const Block b = make_block(false, 23);
-  for (const int threads : {1, 2}) {
+  for (const int threads : {1, 2, 3, 4}) {
     const Rates got = pair_loop(b, false, 0.3, threads);
     const auto& ps = b.ps;
     double px = 0, py = 0, e = 0, px_abs = 0, py_abs = 0, e_abs = 0;
