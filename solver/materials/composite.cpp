@@ -129,18 +129,22 @@ bool ply_stress_rate(const LaminaStiffness& c, const CompositeParams& p, PlyOrie
   const double w = shear_weight(p, o);
   const double sigma_bar = effective_stress(s, w);
   if (!(sigma_bar > 0)) return false;
-  const double rate = effective_strain_rate(e, w);
-  // Below the flow surface left by earlier loading the ply is elastic.
-  if (sigma_bar < master_flow_stress(p, eps_p, rate) * (1.0 - 1e-9)) return false;
-
   // c = ∂f/∂σ (eq. 19): (0, σ22 − σ33, σ33 − σ22, w τ); a = C_e c.
   const double d = s.t22 - s.t33;
   const double a22 = (c.C22 - c.C23) * d, a33 = -a22, ash = G * w * s.shear;
   const double load = a22 * e.t22 + a33 * e.t33 + ash * e.shear;  // cᵀ C_e ε̇ = ḟ of the trial
+  // Unloading is elastic; tested first, as it needs none of the powers below.
   if (!(load > 0)) return false;
+  const double rate = effective_strain_rate(e, w);
+  const double A = master_A(p, rate);
+  // Below the flow surface left by earlier loading the ply is elastic
+  // (master_flow_stress, with A computed once).
+  const double flow = eps_p > 0 ? std::pow(eps_p / A, 1.0 / p.master_N) : 0.0;
+  if (sigma_bar < flow * (1.0 - 1e-9)) return false;
+
   const double cac = 2.0 * (c.C22 - c.C23) * d * d + G * w * w * s.shear * s.shear;  // cᵀ C_e c
   // μ = 9/(4 σ̄² H_p) = (9/4) n A σ̄^(n−3), eq. (19) with the master-curve H_p.
-  const double mu = 2.25 * p.master_N * master_A(p, rate) * std::pow(sigma_bar, p.master_N - 3.0);
+  const double mu = 2.25 * p.master_N * A * std::pow(sigma_bar, p.master_N - 3.0);
   // (S_c + μ c cᵀ)⁻¹ = C_e − μ a aᵀ / (1 + μ cᵀ a).
   const double k = mu * load / (1.0 + mu * cac);
   out.t22 -= k * a22;
