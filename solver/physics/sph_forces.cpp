@@ -184,19 +184,6 @@ std::uint64_t pair_loop_axisymmetric(const ParticleSet& ps, const NeighborGrid& 
   return pair_count;
 }
 
-
-// The plane pair loop visits each pair once, from the first of the two in
-// cell order, and adds its terms to both: the pair's bracket of eq. (2), its
-// kernel gradient and its viscosity are the same seen from either side (∇_j W
-// = −∇_i W), so half the work of a gather. Each thread takes one contiguous
-// block of the cell order (balanced by PlaneBlocks' weights) and adds the
-// second particle's terms straight into the shared sums where that particle
-// is in its own block; for one beyond it (the next rows of cells, another
-// grid level) the terms go to the thread's spill list for that block, which
-// the block's own thread adds after the loop, in thread order. So there are
-// no atomics, memory beyond the sums grows with the block boundaries, not
-// with the thread count, and a run is reproducible for a given thread count
-// (the order of the sums, hence the rounding, depends on it).
 // A fresh entry of thread t's spill list for the block that holds
 // cell-order index kj (beyond t's own block); out of line, the rare path.
 [[gnu::noinline]] PairSums& spill_slot(std::vector<std::vector<PairSpill>>& spills,
@@ -207,9 +194,20 @@ std::uint64_t pair_loop_axisymmetric(const ParticleSet& ps, const NeighborGrid& 
   return list.back().sums;
 }
 
+// The plane pair loop visits each pair once, from the first of the two in
+// cell order, and adds its terms to both: the pair's bracket of eq. (2), its
+// kernel gradient and its viscosity are the same seen from either side (∇_j W
+// = −∇_i W), so half the work of a gather. Each thread takes one contiguous
+// block of the cell order (the blocks of equal weight, below) and adds the
+// second particle's terms straight into the shared sums where that particle
+// is in its own block; for one beyond it (the next rows of cells, another
+// grid level) the terms go to the thread's spill list for that block, which
+// the block's own thread adds after the loop, in thread order. So there are
+// no atomics, memory beyond the sums grows with the block boundaries, not
+// with the thread count, and a run is reproducible for a given thread count
+// (the order of the sums, hence the rounding, depends on it).
 template <bool Periodic, bool Fix>
-std::uint64_t pair_loop_plane(const ParticleSet& ps, const NeighborGrid& grid,
-                              const std::vector<PackedParticle>& packed,
+std::uint64_t pair_loop_plane(const NeighborGrid& grid, const std::vector<PackedParticle>& packed,
                               const std::vector<PairForces::SwitchState>& sw, const InteractionTable& table,
                               const ViscositySettings& visc, Derivatives& out,
                               const ArtificialStress* stress_fix, double as_w0, PlaneScratch& scratch) {
@@ -455,7 +453,7 @@ void PairForces::evaluate(const ParticleSet& ps, const NeighborGrid& grid,
     return pair_loop_axisymmetric<decltype(fix)::value>(ps, grid, packed_, switch_, table, visc, out, rfix, as_w0);
   };
   auto plane = [&](auto periodic, auto fix) {
-    return pair_loop_plane<decltype(periodic)::value, decltype(fix)::value>(ps, grid, packed_, switch_, table,
+    return pair_loop_plane<decltype(periodic)::value, decltype(fix)::value>(grid, packed_, switch_, table,
                                                                             visc, out, rfix, as_w0, plane_);
   };
   using T = std::true_type;
