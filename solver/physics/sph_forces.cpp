@@ -210,7 +210,8 @@ template <bool Periodic, bool Fix>
 std::uint64_t pair_loop_plane(const NeighborGrid& grid, const std::vector<PackedParticle>& packed,
                               const std::vector<PairForces::SwitchState>& sw, const InteractionTable& table,
                               const ViscositySettings& visc, Derivatives& out,
-                              const ArtificialStress* stress_fix, double as_w0, PlaneScratch& scratch) {
+                              const ArtificialStress* stress_fix, double as_w0, bool any_sleeping,
+                              PlaneScratch& scratch) {
   const auto& order = grid.order();
   const std::size_t n = order.size();
   const double period = grid.period();
@@ -230,11 +231,11 @@ std::uint64_t pair_loop_plane(const NeighborGrid& grid, const std::vector<Packed
 #pragma omp single
     {
       // Blocks of equal weight: a particle awake counts 1, a sleeping one
-      // (which only scans for awake neighbours beyond it) a quarter.
+      // (which visits nothing) none.
       start.assign(static_cast<std::size_t>(team) + 1, n);
       start[0] = 0;
       if (team > 1) {
-        auto weight = [&](std::size_t k) { return (packed[k].broken & kPackedInactive) ? 0.25 : 1.0; };
+        auto weight = [&](std::size_t k) { return (packed[k].broken & kPackedInactive) ? 0.0 : 1.0; };
         double total = 0;
         for (std::size_t k = 0; k < n; ++k) total += weight(k);
         double run = 0;
@@ -265,102 +266,112 @@ std::uint64_t pair_loop_plane(const NeighborGrid& grid, const std::vector<Packed
         // A sleeping (kInactive) particle keeps zero rates: it is at rest and
         // unstressed, and its waker (solver/cases/paper_setup.h) activates it
         // before any moving particle comes within a kernel support
-        // (docs/walls.md). It still counts in its active neighbours' sums.
-        const bool i_active = !(pi.broken & kPackedInactive);
+        // (docs/walls.md). It visits nothing: its pairs with awake particles
+        // are visited from their side, whichever comes first.
+        if (pi.broken & kPackedInactive) continue;
         const std::uint8_t* bonded_row = bonded + static_cast<std::size_t>(pi.group) * ngroups;
         const PairForces::SwitchState si = sw[k];
         const ArtificialStress ri = Fix ? stress_fix[k] : ArtificialStress{0.0, 0.0, 0.0};
         PairSums own{};
         std::uint64_t local_pairs = 0;
 
-        grid.for_each_candidate_range(pi.x, pi.y, pi.h, [&](std::uint32_t begin, std::uint32_t end) {
-          for (std::uint32_t kj = std::max<std::uint32_t>(begin, static_cast<std::uint32_t>(k) + 1); kj < end; ++kj) {
-            const PackedParticle& pj = pk[kj];
-            const bool j_active = !(pj.broken & kPackedInactive);
-            if (!(i_active | j_active)) continue;
-            double dx = pi.x - pj.x;
-            if constexpr (Periodic) {
-              if (dx > half_period) dx -= period;
-              else if (dx < -half_period) dx += period;
-            }
-            const double dy = pi.y - pj.y;
-            const double r2 = dx * dx + dy * dy;
-            const double hij = 0.5 * (pi.h + pj.h);
-            if (r2 >= 4.0 * hij * hij || r2 <= 1e-24 * hij * hij) continue;  // outside support, or coincident
-            local_pairs += static_cast<unsigned>(i_active) + static_cast<unsigned>(j_active);  // as the gather counts
-            const double r = std::sqrt(r2);
-            const double F = kernel::gradient_factor(r, hij);  // ∇_i W_ij = F (x_i − x_j) = −∇_j W_ij
-            const double gx = F * dx, gy = F * dy;
-            const double dvx = pi.vx - pj.vx, dvy = pi.vy - pj.vy;
-            const double vdotx = dvx * dx + dvy * dy;  // the same for j: (u_j − u_i)·(x_j − x_i)
+        // One pair; j_side: j is awake and after i, so it gets its terms here.
+        // (Inlined by force: called from two loops, it would otherwise be a
+        // call per pair, 25 % slower.)
+        auto visit = [&](std::uint32_t kj, bool j_side) __attribute__((always_inline)) {
+          const PackedParticle& pj = pk[kj];
+          double dx = pi.x - pj.x;
+          if constexpr (Periodic) {
+            if (dx > half_period) dx -= period;
+            else if (dx < -half_period) dx += period;
+          }
+          const double dy = pi.y - pj.y;
+          const double r2 = dx * dx + dy * dy;
+          const double hij = 0.5 * (pi.h + pj.h);
+          if (r2 >= 4.0 * hij * hij || r2 <= 1e-24 * hij * hij) return;  // outside support, or coincident
+          local_pairs += 1 + static_cast<unsigned>(j_side);  // as the gather counts: per awake side
+          const double r = std::sqrt(r2);
+          const double F = kernel::gradient_factor(r, hij);  // ∇_i W_ij = F (x_i − x_j) = −∇_j W_ij
+          const double gx = F * dx, gy = F * dy;
+          const double dvx = pi.vx - pj.vx, dvy = pi.vy - pj.vy;
+          const double vdotx = dvx * dx + dvy * dy;  // the same for j: (u_j − u_i)·(x_j − x_i)
 
-            const double pi_visc = artificial_viscosity(pi, pj, hij, r2, vdotx, visc);
+          const double pi_visc = artificial_viscosity(pi, pj, hij, r2, vdotx, visc);
 
-            const bool continuum = bonded_row[pj.group] != 0;
-            // (σ_i/ρ_i² + σ_j/ρ_j² − Π δ) · ∇_i W, eq. (2): i gets m_j ×, j gets −m_i ×
-            double bx, by;
-            bool gradient = false;
-            if (continuum && !((pi.broken | pj.broken) & kPackedBroken)) {
-              double axx = pi.sxx + pj.sxx - pi_visc;
-              double ayy = pi.syy + pj.syy - pi_visc;
-              double axy = pi.sxy + pj.sxy;
-              if constexpr (Fix) {  // the artificial stress, f⁴ (R_i + R_j)
-                const ArtificialStress& rj = stress_fix[kj];
-                const double f = kernel::W(r, hij) * hij * hij * as_w0;
-                const double f2 = f * f;
-                const double fn = f2 * f2;
-                axx += (ri.xx + rj.xx) * fn;
-                ayy += (ri.yy + rj.yy) * fn;
-                axy += (ri.xy + rj.xy) * fn;
-              }
-              bx = axx * gx + axy * gy;
-              by = axy * gx + ayy * gy;
-              gradient = true;
-            } else {
-              // Contact (Figure 2), or material that has failed: positive
-              // pressure only. Separate bodies interact only while approaching;
-              // failed material of one body pushes whenever it is compressed.
-              if (!continuum) {
-                const PairForces::SwitchState& sj = sw[kj];
-                double sdx = si.x - sj.x;
-                if constexpr (Periodic) {
-                  if (sdx > half_period) sdx -= period;
-                  else if (sdx < -half_period) sdx += period;
-                }
-                if ((si.vx - sj.vx) * sdx + (si.vy - sj.vy) * (si.y - sj.y) >= 0.0) continue;
-              }
-              const double a = -(pi.pc + pj.pc) - pi_visc;
-              bx = a * gx;
-              by = a * gy;
+          const bool continuum = bonded_row[pj.group] != 0;
+          // (σ_i/ρ_i² + σ_j/ρ_j² − Π δ) · ∇_i W, eq. (2): i gets m_j ×, j gets −m_i ×
+          double bx, by;
+          bool gradient = false;
+          if (continuum && !((pi.broken | pj.broken) & kPackedBroken)) {
+            double axx = pi.sxx + pj.sxx - pi_visc;
+            double ayy = pi.syy + pj.syy - pi_visc;
+            double axy = pi.sxy + pj.sxy;
+            if constexpr (Fix) {  // the artificial stress, f⁴ (R_i + R_j)
+              const ArtificialStress& rj = stress_fix[kj];
+              const double f = kernel::W(r, hij) * hij * hij * as_w0;
+              const double f2 = f * f;
+              const double fn = f2 * f2;
+              axx += (ri.xx + rj.xx) * fn;
+              ayy += (ri.yy + rj.yy) * fn;
+              axy += (ri.xy + rj.xy) * fn;
             }
-            if (i_active) {
-              const double tx = pj.mass * bx, ty = pj.mass * by;
-              own.ax += tx; own.ay += ty;
-              own.drho += pj.volume * vdotx * F;        // eq. (1)
-              own.de -= 0.5 * (dvx * tx + dvy * ty);    // eq. (3)
-              if (gradient) {  // L^{αβ} = Σ V_j (u_j − u_i)^α ∂_β W, eqs. (9)-(10)
-                own.lxx -= pj.volume * dvx * gx; own.lxy -= pj.volume * dvx * gy;
-                own.lyx -= pj.volume * dvy * gx; own.lyy -= pj.volume * dvy * gy;
+            bx = axx * gx + axy * gy;
+            by = axy * gx + ayy * gy;
+            gradient = true;
+          } else {
+            // Contact (Figure 2), or material that has failed: positive
+            // pressure only. Separate bodies interact only while approaching;
+            // failed material of one body pushes whenever it is compressed.
+            if (!continuum) {
+              const PairForces::SwitchState& sj = sw[kj];
+              double sdx = si.x - sj.x;
+              if constexpr (Periodic) {
+                if (sdx > half_period) sdx -= period;
+                else if (sdx < -half_period) sdx += period;
               }
+              if ((si.vx - sj.vx) * sdx + (si.vy - sj.vy) * (si.y - sj.y) >= 0.0) return;
             }
-            if (j_active) {
-              PairSums* slot = sums + kj;
-              if constexpr (kSpill) {
-                if (kj >= hi) slot = &spill_slot(spills, start, t, team, kj);
-              }
-              PairSums& o = *slot;
-              const double tx = -pi.mass * bx, ty = -pi.mass * by;
-              o.ax += tx; o.ay += ty;
-              o.drho += pi.volume * vdotx * F;
-              o.de += 0.5 * (dvx * tx + dvy * ty);      // u_j − u_i = −(u_i − u_j)
-              if (gradient) {  // (u_i − u_j)^α (∇_j W)^β = (u_i − u_j)^α (−∇_i W)^β
-                o.lxx -= pi.volume * dvx * gx; o.lxy -= pi.volume * dvx * gy;
-                o.lyx -= pi.volume * dvy * gx; o.lyy -= pi.volume * dvy * gy;
-              }
+            const double a = -(pi.pc + pj.pc) - pi_visc;
+            bx = a * gx;
+            by = a * gy;
+          }
+          {
+            const double tx = pj.mass * bx, ty = pj.mass * by;
+            own.ax += tx; own.ay += ty;
+            own.drho += pj.volume * vdotx * F;        // eq. (1)
+            own.de -= 0.5 * (dvx * tx + dvy * ty);    // eq. (3)
+            if (gradient) {  // L^{αβ} = Σ V_j (u_j − u_i)^α ∂_β W, eqs. (9)-(10)
+              own.lxx -= pj.volume * dvx * gx; own.lxy -= pj.volume * dvx * gy;
+              own.lyx -= pj.volume * dvy * gx; own.lyy -= pj.volume * dvy * gy;
             }
           }
+          if (j_side) {
+            PairSums* slot = sums + kj;
+            if constexpr (kSpill) {
+              if (kj >= hi) slot = &spill_slot(spills, start, t, team, kj);
+            }
+            PairSums& o = *slot;
+            const double tx = -pi.mass * bx, ty = -pi.mass * by;
+            o.ax += tx; o.ay += ty;
+            o.drho += pi.volume * vdotx * F;
+            o.de += 0.5 * (dvx * tx + dvy * ty);      // u_j − u_i = −(u_i − u_j)
+            if (gradient) {  // (u_i − u_j)^α (∇_j W)^β = (u_i − u_j)^α (−∇_i W)^β
+              o.lxx -= pi.volume * dvx * gx; o.lxy -= pi.volume * dvx * gy;
+              o.lyx -= pi.volume * dvy * gx; o.lyy -= pi.volume * dvy * gy;
+            }
+          }
+        };
+        grid.for_each_candidate_range(pi.x, pi.y, pi.h, [&](std::uint32_t begin, std::uint32_t end) {
+          const auto kk = static_cast<std::uint32_t>(k);
+          // Before i: only sleeping neighbours (the awake ones visit i).
+          if (any_sleeping)
+            for (std::uint32_t kj = begin; kj < std::min(end, kk); ++kj)
+              if (pk[kj].broken & kPackedInactive) visit(kj, false);
+          // After i: every neighbour; the awake ones get their terms too.
+          for (std::uint32_t kj = std::max(begin, kk + 1); kj < end; ++kj)
+            visit(kj, !(pk[kj].broken & kPackedInactive));
         });
-        if (i_active) acc[k] += own;
+        acc[k] += own;
         pair_count += local_pairs;
       }
     };
@@ -403,7 +414,8 @@ void PairForces::evaluate(const ParticleSet& ps, const NeighborGrid& grid,
   const double* sy = switch_state ? switch_state[1].data() : ps.y.data();
   const double* svx = switch_state ? switch_state[2].data() : ps.vx.data();
   const double* svy = switch_state ? switch_state[3].data() : ps.vy.data();
-#pragma omp parallel for schedule(static)
+  bool any_sleeping = false;  // the plane loop then looks for sleeping neighbours before i too
+#pragma omp parallel for schedule(static) reduction(|| : any_sleeping)
   for (std::size_t k = 0; k < n; ++k) {
     const std::uint32_t i = order[k];
     const double rho = ps.rho[i];
@@ -444,6 +456,7 @@ void PairForces::evaluate(const ParticleSet& ps, const NeighborGrid& grid,
     q.group = ps.layer[i];
     q.broken = ((ps.flags[i] & (kFailed | kMelted)) ? kPackedBroken : 0) |
                ((ps.flags[i] & kInactive) ? kPackedInactive : 0);
+    any_sleeping = any_sleeping || (ps.flags[i] & kInactive);
     switch_[k] = {sx[i], sy[i], svx[i], svy[i]};
   }
   const ArtificialStress* rfix = as_eps > 0.0 ? stress_fix_.data() : nullptr;
@@ -454,7 +467,8 @@ void PairForces::evaluate(const ParticleSet& ps, const NeighborGrid& grid,
   };
   auto plane = [&](auto periodic, auto fix) {
     return pair_loop_plane<decltype(periodic)::value, decltype(fix)::value>(grid, packed_, switch_, table,
-                                                                            visc, out, rfix, as_w0, plane_);
+                                                                            visc, out, rfix, as_w0, any_sleeping,
+                                                                            plane_);
   };
   using T = std::true_type;
   using F = std::false_type;
