@@ -90,7 +90,7 @@ std::uint64_t pair_loop_axisymmetric(const ParticleSet& ps, const NeighborGrid& 
 
       const bool continuum = bonded_row[pj.group] != 0;
       double tx, ty;  // m_j (σ_i/ρ_i² + σ_j/ρ_j² − Π δ) · ∇_i W, eq. (2)
-      if (continuum && !((pi.broken | pj.broken) & kPackedBroken)) {
+      if (continuum && !((pi.flags | pj.flags) & kPackedBroken)) {
         double axx = pi.sxx + pj.sxx - pi_visc;
         double ayy = pi.syy + pj.syy - pi_visc;
         double axy = pi.sxy + pj.sxy;
@@ -216,6 +216,14 @@ std::uint64_t pair_loop_plane(const NeighborGrid& grid, const std::vector<Packed
   const std::size_t n = order.size();
   const double period = grid.period();
   const double half_period = 0.5 * period;
+  // The x separation to the nearest periodic image (periodic x only).
+  auto nearest_x = [&](double d) {
+    if constexpr (Periodic) {
+      if (d > half_period) d -= period;
+      else if (d < -half_period) d += period;
+    }
+    return d;
+  };
   const std::uint8_t* bonded = table.bonded.data();
   const int ngroups = table.groups;
   std::uint64_t pair_count = 0;
@@ -235,7 +243,7 @@ std::uint64_t pair_loop_plane(const NeighborGrid& grid, const std::vector<Packed
       start.assign(static_cast<std::size_t>(team) + 1, n);
       start[0] = 0;
       if (team > 1) {
-        auto weight = [&](std::size_t k) { return (packed[k].broken & kPackedInactive) ? 0.0 : 1.0; };
+        auto weight = [&](std::size_t k) { return (packed[k].flags & kPackedInactive) ? 0.0 : 1.0; };
         double total = 0;
         for (std::size_t k = 0; k < n; ++k) total += weight(k);
         double run = 0;
@@ -268,7 +276,7 @@ std::uint64_t pair_loop_plane(const NeighborGrid& grid, const std::vector<Packed
         // before any moving particle comes within a kernel support
         // (docs/walls.md). It visits nothing: its pairs with awake particles
         // are visited from their side, whichever comes first.
-        if (pi.broken & kPackedInactive) continue;
+        if (pi.flags & kPackedInactive) continue;
         const std::uint8_t* bonded_row = bonded + static_cast<std::size_t>(pi.group) * ngroups;
         const PairForces::SwitchState si = sw[k];
         const ArtificialStress ri = Fix ? stress_fix[k] : ArtificialStress{0.0, 0.0, 0.0};
@@ -280,11 +288,7 @@ std::uint64_t pair_loop_plane(const NeighborGrid& grid, const std::vector<Packed
         // call per pair, 25 % slower.)
         auto visit = [&](std::uint32_t kj, bool j_side) __attribute__((always_inline)) {
           const PackedParticle& pj = pk[kj];
-          double dx = pi.x - pj.x;
-          if constexpr (Periodic) {
-            if (dx > half_period) dx -= period;
-            else if (dx < -half_period) dx += period;
-          }
+          const double dx = nearest_x(pi.x - pj.x);
           const double dy = pi.y - pj.y;
           const double r2 = dx * dx + dy * dy;
           const double hij = 0.5 * (pi.h + pj.h);
@@ -302,7 +306,7 @@ std::uint64_t pair_loop_plane(const NeighborGrid& grid, const std::vector<Packed
           // (σ_i/ρ_i² + σ_j/ρ_j² − Π δ) · ∇_i W, eq. (2): i gets m_j ×, j gets −m_i ×
           double bx, by;
           bool gradient = false;
-          if (continuum && !((pi.broken | pj.broken) & kPackedBroken)) {
+          if (continuum && !((pi.flags | pj.flags) & kPackedBroken)) {
             double axx = pi.sxx + pj.sxx - pi_visc;
             double ayy = pi.syy + pj.syy - pi_visc;
             double axy = pi.sxy + pj.sxy;
@@ -324,11 +328,7 @@ std::uint64_t pair_loop_plane(const NeighborGrid& grid, const std::vector<Packed
             // failed material of one body pushes whenever it is compressed.
             if (!continuum) {
               const PairForces::SwitchState& sj = sw[kj];
-              double sdx = si.x - sj.x;
-              if constexpr (Periodic) {
-                if (sdx > half_period) sdx -= period;
-                else if (sdx < -half_period) sdx += period;
-              }
+              const double sdx = nearest_x(si.x - sj.x);
               if ((si.vx - sj.vx) * sdx + (si.vy - sj.vy) * (si.y - sj.y) >= 0.0) return;
             }
             const double a = -(pi.pc + pj.pc) - pi_visc;
@@ -366,10 +366,10 @@ std::uint64_t pair_loop_plane(const NeighborGrid& grid, const std::vector<Packed
           // Before i: only sleeping neighbours (the awake ones visit i).
           if (any_sleeping)
             for (std::uint32_t kj = begin; kj < std::min(end, kk); ++kj)
-              if (pk[kj].broken & kPackedInactive) visit(kj, false);
+              if (pk[kj].flags & kPackedInactive) visit(kj, false);
           // After i: every neighbour; the awake ones get their terms too.
           for (std::uint32_t kj = std::max(begin, kk + 1); kj < end; ++kj)
-            visit(kj, !(pk[kj].broken & kPackedInactive));
+            visit(kj, !(pk[kj].flags & kPackedInactive));
         });
         acc[k] += own;
         pair_count += local_pairs;
@@ -454,7 +454,7 @@ void PairForces::evaluate(const ParticleSet& ps, const NeighborGrid& grid,
     }
     q.c = ps.c[i]; q.h = ps.h[i]; q.rho = rho;
     q.group = ps.layer[i];
-    q.broken = ((ps.flags[i] & (kFailed | kMelted)) ? kPackedBroken : 0) |
+    q.flags = ((ps.flags[i] & (kFailed | kMelted)) ? kPackedBroken : 0) |
                ((ps.flags[i] & kInactive) ? kPackedInactive : 0);
     any_sleeping = any_sleeping || (ps.flags[i] & kInactive);
     switch_[k] = {sx[i], sy[i], svx[i], svy[i]};

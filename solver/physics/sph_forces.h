@@ -5,9 +5,8 @@
 // cell-sorted particles. In plane strain each pair is evaluated once and
 // adds to both particles (one block of the cell order per thread, no atomics;
 // a run is reproducible for a given thread count, docs/performance.md "One
-// visit per pair"). The
-// axisymmetric loop gathers: each particle accumulates only its own sums,
-// its mirror images' and ring terms included.
+// visit per pair"). The axisymmetric loop gathers: each particle accumulates
+// only its own sums, its mirror images' and ring terms included.
 #include <cstdint>
 #include <vector>
 
@@ -37,9 +36,9 @@ struct PackedParticle {
   double pc;                     // max(P, 0)/ρ², for contact and failed pairs †
   double c, h, rho;
   std::int32_t group;            // contact group (layer)
-  std::int32_t broken;           // kPackedBroken | kPackedInactive bits
+  std::int32_t flags;            // kPackedBroken | kPackedInactive
 };
-// PackedParticle::broken: failed or melted (compression only); sleeping
+// PackedParticle::flags: failed or melted (compression only); sleeping
 // (kInactive: keeps zero rates, counts in its neighbours' sums).
 constexpr std::int32_t kPackedBroken = 1, kPackedInactive = 2;
 
