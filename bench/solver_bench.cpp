@@ -2,6 +2,9 @@
 //   BM_Derivatives/threads:T      one full derivative evaluation (EOS, grid,
 //                                 pair loop, stress rates) of a 400 × 400
 //                                 aluminium block (160,000 particles)
+//   BM_DerivativesAxisymmetric/T  the same block as rings about x = 0 (its
+//                                 inner face on the axis: mirror images and
+//                                 ring terms, docs/axisymmetry.md)
 //   BM_Step/N                     one RK4 step (4 evaluations + strength,
 //                                 damage) for N particles: cost per particle
 //                                 should stay flat from 10k to 1M
@@ -38,9 +41,10 @@ void set_threads(int n) {
 // A square aluminium block of side n particles under a converging,
 // shearing velocity field, so viscosity, strength and the Jaumann terms all
 // do real work.
-Simulation block(int n) {
+Simulation block(int n, Symmetry symmetry = Symmetry::PlaneStrain) {
   const double dx = 0.1e-3;
   ScenarioSpec spec;
+  spec.settings.symmetry = symmetry;
   spec.materials = {whipple::test_support::paper_aluminium()};
   spec.spacing = dx;
   BodySpec b;
@@ -55,12 +59,12 @@ Simulation block(int n) {
     ps.vy[i] = -1e4 * (ps.y[i] - c);
     ps.rho[i] *= 1.0 + 0.01 * std::sin(ps.x[i] / dx);
   }
-  return Simulation(std::move(built.model), std::move(ps), {});
+  return Simulation(std::move(built.model), std::move(ps), spec.settings);
 }
 
-void BM_Derivatives(benchmark::State& state) {
+void derivatives(benchmark::State& state, Symmetry symmetry) {
   set_threads(static_cast<int>(state.range(0)));
-  auto sim = block(400);
+  auto sim = block(400, symmetry);
   sim.evaluate_rates();
   const std::uint64_t pairs0 = sim.pair_interactions();
   std::uint64_t evaluations = 0;
@@ -83,7 +87,12 @@ void BM_Derivatives(benchmark::State& state) {
   state.counters["neighbours"] = pairs_per_eval / sim.particles().size();
   state.counters["threads"] = double(state.range(0));
 }
+
+void BM_Derivatives(benchmark::State& state) { derivatives(state, Symmetry::PlaneStrain); }
 BENCHMARK(BM_Derivatives)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_DerivativesAxisymmetric(benchmark::State& state) { derivatives(state, Symmetry::Axisymmetric); }
+BENCHMARK(BM_DerivativesAxisymmetric)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_Step(benchmark::State& state) {
   set_threads(2);

@@ -33,60 +33,56 @@ inline double artificial_viscosity(const PackedParticle& pi, const PackedParticl
   return (-visc.a * mu * cbar + visc.b * mu * mu) / rhobar;
 }
 
-// The axisymmetric loop gathers: each particle sums its own terms, against
-// its neighbours and their mirror images across the axis, and adds its ring
-// terms (docs/axisymmetry.md); no periodic x.
+// A fresh entry of thread t's spill list for the block that holds
+// cell-order index kj (beyond t's own block); out of line, the rare path.
+template <class Sums>
+[[gnu::noinline]] Sums& spill_slot(std::vector<std::vector<PairSpill<Sums>>>& spills,
+                                   const std::vector<std::size_t>& start, int t, int team, std::size_t kj) {
+  const int block = static_cast<int>(std::upper_bound(start.begin(), start.end(), kj) - start.begin()) - 1;
+  auto& list = spills[static_cast<std::size_t>(t) * team + block];
+  list.push_back({kj, Sums{}});
+  return list.back().sums;
+}
+
+// The axisymmetric terms of particle k (cell order) that no pair of real
+// particles carries (docs/axisymmetry.md), added to its pair sums s: its own
+// terms against the mirror images of its neighbours across the axis (x, u_x
+// and σ_xy change sign; i's own image included), then its ring terms.
+// Returns the image pairs that act.
 template <bool Fix>
-std::uint64_t pair_loop_axisymmetric(const ParticleSet& ps, const NeighborGrid& grid,
-                                     const std::vector<PackedParticle>& packed,
-                                     const std::vector<PairForces::SwitchState>& sw, const InteractionTable& table,
-                                     const ViscositySettings& visc, Derivatives& out,
-                                     const ArtificialStress* stress_fix, double as_w0) {
-  const auto& order = grid.order();
-  const std::size_t n = order.size();
-  const std::uint8_t* bonded = table.bonded.data();
-  const int ngroups = table.groups;
-  std::uint64_t pair_count = 0;
+std::uint64_t axisymmetric_particle_terms(const ParticleSet& ps, const NeighborGrid& grid, std::size_t k,
+                                          const std::vector<PackedParticle>& packed,
+                                          const std::vector<PairForces::SwitchState>& sw,
+                                          const InteractionTable& table, const ViscositySettings& visc,
+                                          const ArtificialStress* stress_fix, double as_w0, AxiPairSums& s,
+                                          double& hoop_rate) {
+  const PackedParticle& pi = packed[k];
+  const std::uint32_t i = grid.order()[k];
+  const std::uint8_t* bonded_row = table.bonded.data() + static_cast<std::size_t>(pi.group) * table.groups;
+  const PairForces::SwitchState& si = sw[k];
+  static constexpr ArtificialStress kNone{0.0, 0.0, 0.0};
+  const ArtificialStress& ri = Fix ? stress_fix[k] : kNone;
+  double own_mirror_x = 0;  // the x part of i's own stress term against the images
+  std::uint64_t image_pairs = 0;
 
-#pragma omp parallel for schedule(dynamic, 512) reduction(+ : pair_count)
-  for (std::size_t k = 0; k < n; ++k) {
-    const PackedParticle& pi = packed[k];
-    const std::uint32_t i = order[k];
-    // A sleeping (kInactive) particle keeps zero rates: it is at rest and
-    // unstressed, and its waker (solver/cases/paper_setup.h) activates it before any
-    // moving particle comes within a kernel support (docs/walls.md).
-    if (ps.flags[i] & kInactive) continue;
-    const std::uint8_t* bonded_row = bonded + static_cast<std::size_t>(pi.group) * ngroups;
-    const PairForces::SwitchState& si = sw[k];
-    static constexpr ArtificialStress kNone{0.0, 0.0, 0.0};
-    const ArtificialStress& ri = Fix ? stress_fix[k] : kNone;
-
-    double drho = 0, ax = 0, ay = 0, de = 0;
-    double lxx = 0, lxy = 0, lyx = 0, lyy = 0;
-    double own_mirror_x = 0;  // the x part of i's own stress term against mirror images
-    double nxx = 0;           // Σ V_j (x_j − x_i) ∂W/∂x_j over the pairs that act, ≈ 1
-    std::uint64_t local_pairs = 0;
-
-    // One pair: neighbour pj (a real particle, or the mirror image of one
-    // across the axis) with its switch state sj.
-    auto interact = [&](const PackedParticle& pj, const PairForces::SwitchState& sj, const ArtificialStress& rj,
-                        auto mirror_tag) {
-      constexpr bool kMirror = decltype(mirror_tag)::value;
+  grid.for_each_candidate_range(-pi.x, pi.y, pi.h, [&](std::uint32_t begin, std::uint32_t end) {
+    for (std::uint32_t kj = begin; kj < end; ++kj) {
+      PackedParticle pj = packed[kj];
+      pj.x = -pj.x; pj.vx = -pj.vx; pj.sxy = -pj.sxy;
       const double dx = pi.x - pj.x;
       const double dy = pi.y - pj.y;
       const double r2 = dx * dx + dy * dy;
       const double hij = 0.5 * (pi.h + pj.h);
-      if (r2 >= 4.0 * hij * hij || r2 <= 1e-24 * hij * hij) return;  // outside support, or self
-      ++local_pairs;
+      if (r2 >= 4.0 * hij * hij || r2 <= 1e-24 * hij * hij) continue;  // outside support, or on the axis
+      ++image_pairs;
       const double r = std::sqrt(r2);
       const double F = kernel::gradient_factor(r, hij);  // ∇_i W_ij = F (x_i − x_j)
       const double gx = F * dx, gy = F * dy;
       const double dvx = pi.vx - pj.vx, dvy = pi.vy - pj.vy;
       const double vdotx = dvx * dx + dvy * dy;
-
       // Artificial viscosity, with the mean area density η̄ = ρ̄ r̄ in place of ρ̄.
       double pi_visc = artificial_viscosity(pi, pj, hij, r2, vdotx, visc);
-      if (pi_visc != 0.0) pi_visc /= std::max(0.5 * (pi.x + std::abs(pj.x)), kAxisRadiusFloor * hij);
+      if (pi_visc != 0.0) pi_visc /= std::max(0.5 * (std::abs(pi.x) + std::abs(pj.x)), kAxisRadiusFloor * hij);
 
       const bool continuum = bonded_row[pj.group] != 0;
       double tx, ty;  // m_j (σ_i/ρ_i² + σ_j/ρ_j² − Π δ) · ∇_i W, eq. (2)
@@ -94,8 +90,10 @@ std::uint64_t pair_loop_axisymmetric(const ParticleSet& ps, const NeighborGrid& 
         double axx = pi.sxx + pj.sxx - pi_visc;
         double ayy = pi.syy + pj.syy - pi_visc;
         double axy = pi.sxy + pj.sxy;
-        double fn = 0.0;  // f^4 of the artificial stress
-        if constexpr (Fix) {  // the artificial stress, f⁴ (R_i + R_j)
+        double fn = 0.0;  // f⁴ of the artificial stress
+        if constexpr (Fix) {
+          ArtificialStress rj = stress_fix[kj];
+          rj.xy = -rj.xy;
           const double f = kernel::W(r, hij) * hij * hij * as_w0;
           const double f2 = f * f;
           fn = f2 * f2;
@@ -105,97 +103,59 @@ std::uint64_t pair_loop_axisymmetric(const ParticleSet& ps, const NeighborGrid& 
         }
         tx = pj.mass * (axx * gx + axy * gy);
         ty = pj.mass * (axy * gx + ayy * gy);
-        if constexpr (kMirror) own_mirror_x += pj.mass * ((pi.sxx + ri.xx * fn) * gx + (pi.sxy + ri.xy * fn) * gy);
-        // Velocity gradient: L^{αβ} = Σ V_j (u_j − u_i)^α ∂_β W, eqs. (9)-(10).
-        lxx -= pj.volume * dvx * gx; lxy -= pj.volume * dvx * gy;
-        lyx -= pj.volume * dvy * gx; lyy -= pj.volume * dvy * gy;
+        own_mirror_x += pj.mass * ((pi.sxx + ri.xx * fn) * gx + (pi.sxy + ri.xy * fn) * gy);
+        s.lxx -= pj.volume * dvx * gx; s.lxy -= pj.volume * dvx * gy;
+        s.lyx -= pj.volume * dvy * gx; s.lyy -= pj.volume * dvy * gy;
       } else {
-        // Contact (Figure 2), or material that has failed: positive
-        // pressure only. Separate bodies interact only while approaching;
-        // failed material of one body pushes whenever it is compressed.
-        if (!continuum) {
-          const double sdx = si.x - sj.x;
-          if ((si.vx - sj.vx) * sdx + (si.vy - sj.vy) * (si.y - sj.y) >= 0.0) return;
+        if (!continuum) {  // contact: only while approaching
+          const PairForces::SwitchState& sj = sw[kj];
+          const double sdx = si.x + sj.x;  // x_i − (−x_j)
+          if ((si.vx + sj.vx) * sdx + (si.vy - sj.vy) * (si.y - sj.y) >= 0.0) continue;
         }
         const double a = -(pi.pc + pj.pc) - pi_visc;
         tx = pj.mass * a * gx;
         ty = pj.mass * a * gy;
-        if constexpr (kMirror) own_mirror_x -= pj.mass * pi.pc * gx;
+        own_mirror_x -= pj.mass * pi.pc * gx;
       }
-      ax += tx; ay += ty;
-      nxx -= pj.volume * dx * gx;
-      drho += pj.volume * vdotx * F;              // eq. (1)
-      de -= 0.5 * (dvx * tx + dvy * ty);          // eq. (3)
-    };
-
-    grid.for_each_candidate_range(pi.x, pi.y, pi.h, [&](std::uint32_t begin, std::uint32_t end) {
-      for (std::uint32_t kj = begin; kj < end; ++kj)
-        interact(packed[kj], sw[kj], Fix ? stress_fix[kj] : kNone, std::false_type{});
-    });
-
-    {
-      // The mirror images across the axis: the neighbours of (−x_i, y_i),
-      // reflected (x, u_x and σ_xy change sign), i's own image included.
-      grid.for_each_candidate_range(-pi.x, pi.y, pi.h, [&](std::uint32_t begin, std::uint32_t end) {
-        for (std::uint32_t kj = begin; kj < end; ++kj) {
-          PackedParticle image = packed[kj];
-          image.x = -image.x; image.vx = -image.vx; image.sxy = -image.sxy;
-          ArtificialStress image_r = Fix ? stress_fix[kj] : kNone;
-          image_r.xy = -image_r.xy;
-          PairForces::SwitchState image_sw = sw[kj];
-          image_sw.x = -image_sw.x; image_sw.vx = -image_sw.vx;
-          interact(image, image_sw, image_r, std::true_type{});
-        }
-      });
-      // Per ring (docs/axisymmetry.md):
-      //  - the geometric term of the radial momentum, (σ_rr − σ_θθ)/(ρ r).
-      //    The pair sums already hold N σ_rr/(ρ r) of it, through i's own
-      //    term m_j σ_i/(ρ_i² r_i) · ∇W, with N = Σ V_j (x_j − x_i) ∂W/∂x_j
-      //    the kernel's normalisation over the pairs that act (≈ 0.99 inside
-      //    the lattice at h = 1.2 Δx, ≈ 0.5 at a free face). The ring adds
-      //    the rest, ((1 − N) σ_rr − σ_θθ)/(ρ r): a compressed body at rest
-      //    is in equilibrium to rounding (the bare hoop term −σ_θθ/(ρ r)
-      //    leaves ~1 % of P/(ρ r), an axis jet), and the hoop stress of a
-      //    free face acts in full;
-      //  - the axis correction, −2 × the radial part of i's own term against
-      //    the images, which turns it from the even into the odd
-      //    continuation of η = ρ r across the axis;
-      //  - ε̇_θθ = N u_r / r in continuity and the stress rate, with the
-      //    same normalisation as the in-plane gradient (u_r ∝ r then has
-      //    ε̇_θθ = ε̇_rr exactly).
-      // The work of the ring's force enters e, so energy is conserved
-      // exactly; it has no axial part, so the axial momentum is too.
-      const double inv_r = 1.0 / std::max(pi.x, kAxisRadiusFloor * pi.h);
-      const bool broken = ps.flags[i] & (kFailed | kMelted);
-      const double sigma_rr = (broken ? 0.0 : ps.sxx[i]) - ps.p[i];
-      const double sigma_tt = ps.szz[i] - ps.p[i];
-      const double a_ring = ((1.0 - nxx) * sigma_rr - sigma_tt) * inv_r / pi.rho - 2.0 * own_mirror_x;
-      ax += a_ring;
-      de -= pi.vx * a_ring;
-      drho -= nxx * pi.vx * inv_r;
-      out.Ltt[i] = nxx * pi.vx * inv_r;
+      s.ax += tx; s.ay += ty;
+      s.nxx -= pj.volume * dx * gx;
+      s.drho += pj.volume * vdotx * F;              // eq. (1)
+      s.de -= 0.5 * (dvx * tx + dvy * ty);          // eq. (3)
     }
+  });
 
-    out.drho[i] = pi.rho * drho;
-    out.dvx[i] = ax; out.dvy[i] = ay; out.de[i] = de;
-    out.Lxx[i] = lxx; out.Lxy[i] = lxy; out.Lyx[i] = lyx; out.Lyy[i] = lyy;
-    pair_count += local_pairs;
-  }
-  return pair_count;
+  // Per ring:
+  //  - the geometric term of the radial momentum, (σ_rr − σ_θθ)/(ρ r).
+  //    The pair sums already hold N σ_rr/(ρ r) of it, through i's own
+  //    term m_j σ_i/(ρ_i² r_i) · ∇W, with N = Σ V_j (x_j − x_i) ∂W/∂x_j
+  //    the kernel's normalisation over the pairs that act (≈ 0.99 inside
+  //    the lattice at h = 1.2 Δx, ≈ 0.5 at a free face). The ring adds
+  //    the rest, ((1 − N) σ_rr − σ_θθ)/(ρ r): a compressed body at rest
+  //    is in equilibrium to rounding (the bare hoop term −σ_θθ/(ρ r)
+  //    leaves ~1 % of P/(ρ r), an axis jet), and the hoop stress of a
+  //    free face acts in full;
+  //  - the axis correction, −2 × the radial part of i's own term against
+  //    the images, which turns it from the even into the odd
+  //    continuation of η = ρ r across the axis;
+  //  - ε̇_θθ = N u_r / r in continuity and the stress rate, with the
+  //    same normalisation as the in-plane gradient (u_r ∝ r then has
+  //    ε̇_θθ = ε̇_rr exactly).
+  // The work of the ring's force enters e, so energy is conserved
+  // exactly; it has no axial part, so the axial momentum is too.
+  const double inv_r = 1.0 / std::max(pi.x, kAxisRadiusFloor * pi.h);
+  const bool broken = ps.flags[i] & (kFailed | kMelted);
+  const double sigma_rr = (broken ? 0.0 : ps.sxx[i]) - ps.p[i];
+  const double sigma_tt = ps.szz[i] - ps.p[i];
+  const double a_ring = ((1.0 - s.nxx) * sigma_rr - sigma_tt) * inv_r / pi.rho - 2.0 * own_mirror_x;
+  s.ax += a_ring;
+  s.de -= pi.vx * a_ring;
+  hoop_rate = s.nxx * pi.vx * inv_r;
+  s.drho -= hoop_rate;
+  return image_pairs;
 }
 
-// A fresh entry of thread t's spill list for the block that holds
-// cell-order index kj (beyond t's own block); out of line, the rare path.
-[[gnu::noinline]] PairSums& spill_slot(std::vector<std::vector<PairSpill>>& spills,
-                                       const std::vector<std::size_t>& start, int t, int team, std::size_t kj) {
-  const int block = static_cast<int>(std::upper_bound(start.begin(), start.end(), kj) - start.begin()) - 1;
-  auto& list = spills[static_cast<std::size_t>(t) * team + block];
-  list.push_back({kj, PairSums{}});
-  return list.back().sums;
-}
-
-// The plane pair loop visits each pair once, from the first of the two in
-// cell order, and adds its terms to both: the pair's bracket of eq. (2), its
+// The pair loop visits each pair once, from the first of the two in cell
+// order, and adds its terms to both: the pair's bracket of eq. (2), its
 // kernel gradient and its viscosity are the same seen from either side (∇_j W
 // = −∇_i W), so half the work of a gather. Each thread takes one contiguous
 // block of the cell order (the blocks of equal weight, below) and adds the
@@ -206,12 +166,18 @@ std::uint64_t pair_loop_axisymmetric(const ParticleSet& ps, const NeighborGrid& 
 // no atomics, memory beyond the sums grows with the block boundaries, not
 // with the thread count, and a run is reproducible for a given thread count
 // (the order of the sums, hence the rounding, depends on it).
-template <bool Periodic, bool Fix>
-std::uint64_t pair_loop_plane(const NeighborGrid& grid, const std::vector<PackedParticle>& packed,
-                              const std::vector<PairForces::SwitchState>& sw, const InteractionTable& table,
-                              const ViscositySettings& visc, Derivatives& out,
-                              const ArtificialStress* stress_fix, double as_w0, bool any_sleeping,
-                              PlaneScratch& scratch) {
+// Axisymmetric (Axi; never periodic), a real pair's terms are the plane
+// pair's with η = ρ r for ρ (PackedParticle †) and the viscosity over the
+// pair's mean radius, both symmetric in i and j; the images and the ring
+// terms are then added per particle (axisymmetric_particle_terms).
+template <bool Periodic, bool Fix, bool Axi>
+std::uint64_t pair_loop(const ParticleSet& ps, const NeighborGrid& grid, const std::vector<PackedParticle>& packed,
+                        const std::vector<PairForces::SwitchState>& sw, const InteractionTable& table,
+                        const ViscositySettings& visc, Derivatives& out, const ArtificialStress* stress_fix,
+                        double as_w0, bool any_sleeping,
+                        PairScratch<std::conditional_t<Axi, AxiPairSums, PairSums>>& scratch) {
+  static_assert(!(Periodic && Axi), "x is the radius");
+  using Sums = std::conditional_t<Axi, AxiPairSums, PairSums>;
   const auto& order = grid.order();
   const std::size_t n = order.size();
   const double period = grid.period();
@@ -227,10 +193,10 @@ std::uint64_t pair_loop_plane(const NeighborGrid& grid, const std::vector<Packed
   const std::uint8_t* bonded = table.bonded.data();
   const int ngroups = table.groups;
   std::uint64_t pair_count = 0;
-  std::vector<PairSums>& acc = scratch.sums;
+  std::vector<Sums>& acc = scratch.sums;
   acc.resize(n);
   std::vector<std::size_t>& start = scratch.block_start;
-  std::vector<std::vector<PairSpill>>& spills = scratch.spills;
+  std::vector<std::vector<PairSpill<Sums>>>& spills = scratch.spills;
 
 #pragma omp parallel reduction(+ : pair_count)
   {
@@ -258,8 +224,8 @@ std::uint64_t pair_loop_plane(const NeighborGrid& grid, const std::vector<Packed
     const std::size_t lo = start[t], hi = start[t + 1];
     // Local pointers: the out-of-line spill_slot cannot change them, so the
     // loop need not reload them after each pair.
-    PairSums* const sums = acc.data();
-    std::fill(acc.begin() + lo, acc.begin() + hi, PairSums{});
+    Sums* const sums = acc.data();
+    std::fill(acc.begin() + lo, acc.begin() + hi, Sums{});
     for (int u = 0; u < team; ++u) spills[static_cast<std::size_t>(t) * team + u].clear();
     const PackedParticle* const pk = packed.data();
     // The block's pairs; with one thread nothing spills, and the loop is
@@ -280,7 +246,7 @@ std::uint64_t pair_loop_plane(const NeighborGrid& grid, const std::vector<Packed
         const std::uint8_t* bonded_row = bonded + static_cast<std::size_t>(pi.group) * ngroups;
         const PairForces::SwitchState si = sw[k];
         const ArtificialStress ri = Fix ? stress_fix[k] : ArtificialStress{0.0, 0.0, 0.0};
-        PairSums own{};
+        Sums own{};
         std::uint64_t local_pairs = 0;
 
         // One pair; j_side: j is awake and after i, so it gets its terms here.
@@ -300,7 +266,9 @@ std::uint64_t pair_loop_plane(const NeighborGrid& grid, const std::vector<Packed
           const double dvx = pi.vx - pj.vx, dvy = pi.vy - pj.vy;
           const double vdotx = dvx * dx + dvy * dy;  // the same for j: (u_j − u_i)·(x_j − x_i)
 
-          const double pi_visc = artificial_viscosity(pi, pj, hij, r2, vdotx, visc);
+          double pi_visc = artificial_viscosity(pi, pj, hij, r2, vdotx, visc);
+          if constexpr (Axi)  // over the mean area density η̄ = ρ̄ r̄
+            if (pi_visc != 0.0) pi_visc /= std::max(0.5 * (std::abs(pi.x) + std::abs(pj.x)), kAxisRadiusFloor * hij);
 
           const bool continuum = bonded_row[pj.group] != 0;
           // (σ_i/ρ_i² + σ_j/ρ_j² − Π δ) · ∇_i W, eq. (2): i gets m_j ×, j gets −m_i ×
@@ -340,21 +308,23 @@ std::uint64_t pair_loop_plane(const NeighborGrid& grid, const std::vector<Packed
             own.ax += tx; own.ay += ty;
             own.drho += pj.volume * vdotx * F;        // eq. (1)
             own.de -= 0.5 * (dvx * tx + dvy * ty);    // eq. (3)
+            if constexpr (Axi) own.nxx -= pj.volume * dx * gx;
             if (gradient) {  // L^{αβ} = Σ V_j (u_j − u_i)^α ∂_β W, eqs. (9)-(10)
               own.lxx -= pj.volume * dvx * gx; own.lxy -= pj.volume * dvx * gy;
               own.lyx -= pj.volume * dvy * gx; own.lyy -= pj.volume * dvy * gy;
             }
           }
           if (j_side) {
-            PairSums* slot = sums + kj;
+            Sums* slot = sums + kj;
             if constexpr (kSpill) {
               if (kj >= hi) slot = &spill_slot(spills, start, t, team, kj);
             }
-            PairSums& o = *slot;
+            Sums& o = *slot;
             const double tx = -pi.mass * bx, ty = -pi.mass * by;
             o.ax += tx; o.ay += ty;
             o.drho += pi.volume * vdotx * F;
             o.de += 0.5 * (dvx * tx + dvy * ty);      // u_j − u_i = −(u_i − u_j)
+            if constexpr (Axi) o.nxx -= pi.volume * dx * gx;  // (x_i − x_j)(∇_j W)_x = (x_j − x_i)(∇_i W)_x
             if (gradient) {  // (u_i − u_j)^α (∇_j W)^β = (u_i − u_j)^α (−∇_i W)^β
               o.lxx -= pi.volume * dvx * gx; o.lxy -= pi.volume * dvx * gy;
               o.lyx -= pi.volume * dvy * gx; o.lyy -= pi.volume * dvy * gy;
@@ -380,14 +350,23 @@ std::uint64_t pair_loop_plane(const NeighborGrid& grid, const std::vector<Packed
 #pragma omp barrier
     // The other threads' terms for this block, in thread order.
     for (int from = 0; from < t; ++from)
-      for (const PairSpill& sp : spills[static_cast<std::size_t>(from) * team + t]) acc[sp.k] += sp.sums;
+      for (const PairSpill<Sums>& sp : spills[static_cast<std::size_t>(from) * team + t]) acc[sp.k] += sp.sums;
+    std::uint64_t image_pairs = 0;
     for (std::size_t k = lo; k < hi; ++k) {
-      const PairSums& sum = acc[k];
+      Sums& sum = acc[k];
       const std::uint32_t i = order[k];
+      if constexpr (Axi) {
+        double hoop_rate = 0.0;  // a sleeper's rates stay zero
+        if (!(packed[k].flags & kPackedInactive))
+          image_pairs += axisymmetric_particle_terms<Fix>(ps, grid, k, packed, sw, table, visc, stress_fix, as_w0,
+                                                          sum, hoop_rate);
+        out.Ltt[i] = hoop_rate;
+      }
       out.drho[i] = packed[k].rho * sum.drho;
       out.dvx[i] = sum.ax; out.dvy[i] = sum.ay; out.de[i] = sum.de;
       out.Lxx[i] = sum.lxx; out.Lxy[i] = sum.lxy; out.Lyx[i] = sum.lyx; out.Lyy[i] = sum.lyy;
     }
+    pair_count += image_pairs;
   }
   return pair_count;
 }
@@ -462,13 +441,13 @@ void PairForces::evaluate(const ParticleSet& ps, const NeighborGrid& grid,
   const ArtificialStress* rfix = as_eps > 0.0 ? stress_fix_.data() : nullptr;
   // The artificial stress is a template switch, so that without it the pair
   // loop is the same code as before it existed.
-  auto axisymmetric = [&](auto fix) {
-    return pair_loop_axisymmetric<decltype(fix)::value>(ps, grid, packed_, switch_, table, visc, out, rfix, as_w0);
-  };
   auto plane = [&](auto periodic, auto fix) {
-    return pair_loop_plane<decltype(periodic)::value, decltype(fix)::value>(grid, packed_, switch_, table,
-                                                                            visc, out, rfix, as_w0, any_sleeping,
-                                                                            plane_);
+    return pair_loop<decltype(periodic)::value, decltype(fix)::value, false>(
+        ps, grid, packed_, switch_, table, visc, out, rfix, as_w0, any_sleeping, plane_);
+  };
+  auto axisymmetric = [&](auto fix) {
+    return pair_loop<false, decltype(fix)::value, true>(ps, grid, packed_, switch_, table, visc, out, rfix, as_w0,
+                                                        any_sleeping, axisymmetric_);
   };
   using T = std::true_type;
   using F = std::false_type;

@@ -2,11 +2,11 @@
 // The pair loop: continuity (1), momentum (2) and energy (3) with the
 // artificial viscosity (4)-(6), and the SPH velocity gradient from which the
 // strain-rate (9) and rotation-rate (10) tensors follow, over the
-// cell-sorted particles. In plane strain each pair is evaluated once and
-// adds to both particles (one block of the cell order per thread, no atomics;
-// a run is reproducible for a given thread count, docs/performance.md "One
-// visit per pair"). The axisymmetric loop gathers: each particle accumulates
-// only its own sums, its mirror images' and ring terms included.
+// cell-sorted particles. Each pair is evaluated once and adds to both
+// particles (one block of the cell order per thread, no atomics; a run is
+// reproducible for a given thread count, docs/performance.md "One visit per
+// pair"). Axisymmetric, each particle then gathers its own terms against the
+// mirror images across the axis and adds its ring terms.
 #include <cstdint>
 #include <vector>
 
@@ -42,7 +42,7 @@ struct PackedParticle {
 // (kInactive: keeps zero rates, counts in its neighbours' sums).
 constexpr std::int32_t kPackedBroken = 1, kPackedInactive = 2;
 
-// One particle's pair sums in the plane loop: Σ V_j (u_i − u_j)·(x_i − x_j) F
+// One particle's pair sums in the one-visit loop: Σ V_j (u_i − u_j)·(x_i − x_j) F
 // (× ρ_i gives ρ̇), u̇, ė and the velocity gradient L.
 struct alignas(64) PairSums {  // one cache line
   double drho = 0, ax = 0, ay = 0, de = 0;
@@ -53,18 +53,30 @@ struct alignas(64) PairSums {  // one cache line
     return *this;
   }
 };
+// Axisymmetric: also N = Σ V_j (x_j − x_i) ∂W/∂x_j over the pairs that act,
+// the kernel's radial normalisation that the ring terms use.
+struct AxiPairSums : PairSums {
+  double nxx = 0;
+  AxiPairSums& operator+=(const AxiPairSums& o) {
+    PairSums::operator+=(o);
+    nxx += o.nxx;
+    return *this;
+  }
+};
 // One pair's terms for a particle in another thread's block.
+template <class Sums>
 struct PairSpill {
   std::size_t k;  // cell-order index
-  PairSums sums;
+  Sums sums;
 };
-// The plane loop's working memory, kept between evaluations: the sums in
+// The pair loop's working memory, kept between evaluations: the sums in
 // cell order, each thread's block [block_start[t], block_start[t + 1]), and
 // spills[t × team + u], thread t's terms for block u.
-struct PlaneScratch {
-  std::vector<PairSums> sums;
+template <class Sums>
+struct PairScratch {
+  std::vector<Sums> sums;
   std::vector<std::size_t> block_start;
-  std::vector<std::vector<PairSpill>> spills;
+  std::vector<std::vector<PairSpill<Sums>>> spills;
 };
 
 // Monaghan's artificial stress R/ρ² of one particle (ArtificialStressSettings),
@@ -104,7 +116,8 @@ class PairForces {
   std::vector<PackedParticle> packed_;
   std::vector<SwitchState> switch_;  // cell order, read only by contact pairs
   std::vector<ArtificialStress> stress_fix_;  // cell order, when ε > 0
-  PlaneScratch plane_;
+  PairScratch<PairSums> plane_;
+  PairScratch<AxiPairSums> axisymmetric_;
   std::uint64_t pairs_ = 0;
 };
 
