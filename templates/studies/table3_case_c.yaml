@@ -1,11 +1,14 @@
 # Table 3, Case C: Type 1, H_r = 16 mm, V = 4 km/s, m' = 0.11 g/cm; the debris
-# shield thickness is searched over the paper's 1.4-4.0 mm. A thicker shield
-# protects better, so failure lies below the threshold.
+# shield thickness is searched. A thicker shield protects better, so failure
+# lies below the threshold.
 # On the calibrated laminate, `gr_ep_calibrated` (docs/materials.md "Strength
 # scale"): with Table 2's own the 16 mm wall has no limit in Table 3's ranges.
+# The paper searches 1.4-4.0 mm; at default this wall is perforated behind
+# both (1.4 mm at 140 us, 4.0 mm at 339 us) and SP behind 6.6 mm, so the
+# bracket is 4.0-6.6 mm (docs/paper.md, Figure 6), to 0.2 mm.
 study:
   name: table3-case-c
-  description: Table 3 Case C, H_d = 1.4-4.0 mm on Type 1, 16 mm, calibrated laminate
+  description: Table 3 Case C, H_d searched from 4.0-6.6 mm on Type 1, 16 mm, calibrated laminate
   scenario: ../paper/wall.yaml
   resolution: default
   sp_counts_as_failure: false
@@ -19,6 +22,6 @@ study:
       projectile_mass: 0.11 g/cm
       search:
         variable: shield_thickness
-        bracket: [1.4 mm, 4.0 mm]
-        tolerance: 0.1 mm
+        bracket: [4.0 mm, 6.6 mm]
+        tolerance: 0.2 mm
         bounds: [0.5 mm, 8.0 mm]
