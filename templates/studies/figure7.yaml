@@ -10,11 +10,13 @@
 # (docs/studies.md "Resolution checks").
 #
 # The paper does not print the thicknesses of Figure 7: 8, 16 and 24 mm
-# around its 16 mm reference wall are our choice. Coarse probes of the
-# calibrated laminate put the limits inside the 2-6 km/s bracket: Type 1
-# 8 mm SP at 2 km/s and P at 3, 16 mm between 3 and 4 km/s, 24 mm SP at 4
-# and P at 6 km/s; at 16 mm and 4 km/s, 2-A NP, 2-B SP, 3-A P, 3-B P
-# (docs/paper.md "Figure 7").
+# around its 16 mm reference wall are our choice. At coarse the calibrated
+# model's limits lie at 1.78-7.65 km/s (Type 1 1.78, 4.03, 4.82; 2-A 3.97,
+# 6.09, 7.65; 2-B 1.97, 3.78, 4.75; 3-A 4.03, 6.03, 7.25; 3-B 1.84, 3.65,
+# 4.62 km/s at 8, 16, 24 mm; docs/paper.md "Figure 7"): inside the 1-10 km/s
+# bounds, with the 2-6 km/s bracket widened for the 8 mm Type 1 and the
+# thick A walls. The full run took 98 runs, 7.9 h of CPU (mean 290 s per
+# coarse run); `whipple plan --db STORE` prices runs from a store's own.
 study:
   name: figure7
   description: Figure 7, E_max,b versus thickness for Types 1, 2-A, 2-B, 3-A, 3-B, calibrated laminate
