@@ -445,9 +445,13 @@ void register_converge(CLI::App& app) {
   cmd->add_option("--runs-dir", o->runs_dir, "Root of the run directories (default: FILE.runs beside the database)");
   cmd->add_flag("--quiet,-q", o->quiet, "Print only errors and the checks' summary");
   add_reuse(cmd, *o);
-  cmd->callback([o, ids]() {
+  auto dry_run = std::make_shared<bool>(false);
+  cmd->add_flag("--dry-run", *dry_run,
+                "List the check runs still to run and their estimated cost (as `whipple plan`); writes nothing");
+  cmd->callback([o, ids, dry_run]() {
     const StudyRunOptions opt = run_options(*o);
-    run_command([&] { return converge(opt, *ids, std::cout); });
+    if (*dry_run) run_command([&] { return converge_dry_run(opt, *ids, std::cout); });
+    else run_command([&] { return converge(opt, *ids, std::cout); });
   });
 }
 

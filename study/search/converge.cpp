@@ -7,6 +7,7 @@
 #include <set>
 
 #include "db/limits.h"
+#include "study/input/units.h"
 #include "study/search/db_lock.h"
 #include "study/search/planner.h"
 #include "study/search/run_driver.h"
@@ -201,6 +202,60 @@ int converge(const StudyRunOptions& opt, const std::vector<std::int64_t>& series
     if (status == 130) break;
   }
   return status;
+}
+
+int converge_dry_run(const StudyRunOptions& opt, const std::vector<std::int64_t>& series_ids, std::ostream& out) {
+  const std::vector<db::StudyRecord> studies = studies_to_check(opt.db_path, series_ids);
+  db::Store store = db::Store::open(opt.db_path, db::OpenMode::ReadOnly);
+  // The paper kind's model prices wall and debris-only series, the whipple
+  // kind's the shots (no wall type), each from the store's own runs.
+  CostModel paper = default_cost_model("paper"), shot = default_cost_model("whipple");
+  calibrate_from_store(paper, store);
+  calibrate_from_store(shot, store);
+  int to_run = 0, done = 0, checked_series = 0;
+  double seconds = 0;
+  std::map<std::string, std::pair<double, int>> per_run;  // preset → (seconds, stored runs behind it), as priced
+  for (const auto& st : studies) {
+    CheckPlan plan(opt, stored_run_limits(st.spec_text, st.spec_path));
+    select(store, st, series_ids, plan, out);
+    out << "study " << st.name << ": resolution checks (dry run)\n";
+    for (std::size_t i = 0; i < plan.items.size(); ++i) {
+      plan.refresh(store, i);  // reads the series' runs: which check runs are still to run
+      const DriveItem& it = plan.items[i];
+      const db::ResolutionCheck& c = plan.check(i);
+      const StudyVariable v = variable_of(it.rec);
+      const int open = plan.remaining(i);
+      const bool debris = it.rec.wall_type == "none";
+      const CostModel& m = it.rec.wall_type.empty() ? shot : paper;
+      const auto& table = debris ? m.debris_seconds_per_run : m.seconds_per_run;
+      const auto& counts = debris ? m.debris_measured_runs : m.measured_runs;
+      const auto price = table.find(c.resolution);
+      const double each = price == table.end() ? 0.0 : price->second;
+      const auto n = counts.find(c.resolution);
+      per_run[c.resolution] = {each, n == counts.end() ? 0 : n->second};
+      out << "  series " << it.rec.id << " " << it.rec.key << ": at " << c.resolution << ", "
+          << format_value(v, *c.safe_value) << " (safe) and " << format_value(v, *c.fail_value) << " (fails): ";
+      if (it.terminal) out << check_text(c) << "\n";
+      else out << open << " to run" << (2 - open > 0 ? ", " + std::to_string(2 - open) + " done" : "") << "\n";
+      ++checked_series;
+      to_run += open;
+      done += 2 - open;
+      seconds += open * each;
+    }
+  }
+  const StudyRunOptions split = with_default_split(opt, std::max(1, to_run), usable_cores(), nullptr);
+  out << "  check runs: " << to_run << " to run, " << done << " done, in " << checked_series << " series\n";
+  out << "  cost per run (one core):";
+  for (const auto& [res, priced] : per_run)
+    out << "  " << res << " " << format_duration(priced.first)
+        << (priced.second > 0 ? " (mean of " + std::to_string(priced.second) +
+                                    (priced.second == 1 ? " stored run)" : " stored runs)")
+                              : " (default estimate)");
+  out << "\n  estimated cost: " << format_duration(seconds) << " of CPU; wall time with --jobs " << split.jobs
+      << " --threads-per-job " << split.threads_per_job << ": about "
+      << format_duration(seconds / std::max(1, split.threads_per_job) / std::max(1, split.jobs)) << "\n";
+  out << "  nothing was run or written (dry run)\n";
+  return 0;
 }
 
 }  // namespace whipple::study

@@ -37,4 +37,10 @@ int converge_study(db::Store& store, const db::StudyRecord& study, const std::ve
 // database's lock and runs the checks of every current study concerned.
 int converge(const StudyRunOptions& opt, const std::vector<std::int64_t>& series_ids, std::ostream& out);
 
+// `whipple converge --dry-run`: the check runs that `converge` would run (the
+// series, the preset, the two values, those already done) and their cost at
+// the store's mean wall time per preset (or the defaults, as `whipple
+// plan`). Reads the store only; no lock, nothing written. Returns 0.
+int converge_dry_run(const StudyRunOptions& opt, const std::vector<std::int64_t>& series_ids, std::ostream& out);
+
 }  // namespace whipple::study

@@ -503,7 +503,8 @@ void print_plan(std::ostream& out, const StudySpec& study, const std::vector<Ser
     for (const auto& [res, sec] : seconds) {
       const auto m = measured.find(res);
       out << "  " << res << " " << format_duration(sec)
-          << (m != measured.end() ? " (mean of " + std::to_string(m->second) + " stored runs)"
+          << (m != measured.end() ? " (mean of " + std::to_string(m->second) +
+                                        (m->second == 1 ? " stored run)" : " stored runs)")
                                   : " (default estimate)");
     }
     out << "\n";

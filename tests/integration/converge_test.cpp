@@ -4,7 +4,8 @@
 // and Î_max by 1.05 per preset finer than coarse), a series at fine is left
 // unchecked, the check runs never enter the series' search, a converge killed
 // with SIGKILL resumes without rerunning a finished check, bad input changes
-// nothing, and the report lists the checks.
+// nothing, the report lists the checks, and `--dry-run` lists what would
+// run and prices it without writing.
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -259,6 +260,35 @@ TEST(Converge, BadInputExitsTwoAndChangesNothing) {
   const auto slurm = run_whipple(s.dir, {"run", kStudy, "--db", missing.string(), "--executor", "slurm", "--converge"});
   EXPECT_EQ(slurm.status, 2);
   EXPECT_FALSE(fs::exists(missing));
+}
+
+TEST(Converge, DryRunListsThePairsStillToRunAndWritesNothing) {
+  Scratch s("dry");
+  run_study(s);
+  const std::string before = slurp(s.db());
+  const auto dry = run_whipple(s.dir, {"converge", "--db", s.db(), "--dry-run", "--jobs", "2"});
+  ASSERT_EQ(dry.status, 0) << dry.out << dry.err;
+  // a (coarse) has its pair 3.5 / 4 km/s checked at default, t (default) its
+  // 16 / 8 mm at fine; f is at fine already: four check runs in two series.
+  EXPECT_NE(dry.out.find("at default, 3.5 km/s (safe) and 4 km/s (fails): 2 to run"), std::string::npos) << dry.out;
+  EXPECT_NE(dry.out.find("at fine, 16 mm (safe) and 8 mm (fails): 2 to run"), std::string::npos) << dry.out;
+  EXPECT_NE(dry.out.find("already at the finest preset (fine): cannot be checked"), std::string::npos) << dry.out;
+  EXPECT_NE(dry.out.find("check runs: 4 to run, 0 done, in 2 series"), std::string::npos) << dry.out;
+  // Priced from the store: t's three runs at default, f's four at fine.
+  EXPECT_NE(dry.out.find("(mean of 3 stored runs)"), std::string::npos) << dry.out;
+  EXPECT_NE(dry.out.find("(mean of 4 stored runs)"), std::string::npos) << dry.out;
+  EXPECT_EQ(slurp(s.db()), before);
+  {
+    Store st = Store::open(s.db(), OpenMode::ReadOnly);
+    EXPECT_TRUE(st.runs_of_study(st.studies()[0].id, RunKind::Check).empty());
+  }
+  // After the checks have run, nothing is left to run.
+  ASSERT_EQ(run_whipple(s.dir, {"converge", "--db", s.db(), "--executor", "fake", "--quiet"}, {kGain}).status, 0);
+  const auto after = run_whipple(s.dir, {"converge", "--db", s.db(), "--dry-run", "--series",
+                                         std::to_string(1)});
+  ASSERT_EQ(after.status, 0) << after.err;
+  EXPECT_NE(after.out.find("held at default"), std::string::npos) << after.out;
+  EXPECT_NE(after.out.find("check runs: 0 to run, 2 done, in 1 series"), std::string::npos) << after.out;
 }
 
 TEST(Converge, RunWithConvergeChecksOnceTheSeriesHaveEnded) {
