@@ -119,8 +119,11 @@ TEST(StudySpec, Table3CasesBAndCTemplates) {
   const StudySpec c = t.parse_template("table3_case_c.yaml");
   ASSERT_EQ(c.series.size(), 1u);
   EXPECT_EQ(c.series[0].variable.named, Variable::ShieldThickness);
-  EXPECT_DOUBLE_EQ(c.series[0].search.lo, 1.4e-3);
-  EXPECT_DOUBLE_EQ(c.series[0].search.hi, 4.0e-3);
+  // Where the calibrated model's default limit lies: P behind 1.4 and 4.0 mm
+  // (the paper's range), SP behind 6.6 mm (docs/paper.md §3).
+  EXPECT_DOUBLE_EQ(c.series[0].search.lo, 4.0e-3);
+  EXPECT_DOUBLE_EQ(c.series[0].search.hi, 6.6e-3);
+  EXPECT_DOUBLE_EQ(c.series[0].search.tolerance, 0.2e-3);
   EXPECT_EQ(c.series[0].search.failure_side, FailureSide::Below);  // thicker shield protects
 }
 
