@@ -146,10 +146,38 @@ ResolutionCheck derive_check(const SeriesRecord& s, const std::vector<RunRecord>
   }
   c.state = state_of_pair(s, *c.safe_check, *c.fail_check, c.message);
   if (c.state != CheckState::Held && c.state != CheckState::Changed) return c;
+  if (c.state == CheckState::Changed) {
+    const bool safe_fails = counts_as_failure(s, c.safe_check->outcome);
+    const bool fail_fails = counts_as_failure(s, c.fail_check->outcome);
+    c.shift = safe_fails && fail_fails ? CheckShift::BothFail
+              : !safe_fails && !fail_fails ? CheckShift::BothSafe
+                                           : CheckShift::Inverted;
+  }
   separate_pair(s, *c.safe_check, *c.fail_check, c.e_fine, c.i_fine);
   c.e_change = relative_change(c.e_coarse, c.e_fine);
   c.i_change = relative_change(c.i_coarse, c.i_fine);
   return c;
+}
+
+std::string shift_text(const SeriesRecord& s, const ResolutionCheck& c,
+                       const std::function<std::string(double)>& value) {
+  if (c.state != CheckState::Changed || !c.safe_value || !c.fail_value) return "";
+  // Failure "above": larger values fail (velocity, mass); "below": smaller
+  // ones do (wall or shield thickness).
+  const bool above = s.failure_side != "below";
+  switch (c.shift) {
+    case CheckShift::BothFail:
+      return "both fail at " + c.resolution + ": its limit there lies " + (above ? "below " : "above ") +
+             value(*c.safe_value);
+    case CheckShift::BothSafe:
+      return "both hold at " + c.resolution + ": its limit there lies " + (above ? "above " : "below ") +
+             value(*c.fail_value);
+    case CheckShift::Inverted:
+      return "the pair inverted at " + c.resolution + " (" + value(*c.safe_value) + " fails, " +
+             value(*c.fail_value) + " holds): not one crossing there";
+    case CheckShift::None: break;
+  }
+  return "";
 }
 
 }  // namespace whipple::db

@@ -11,6 +11,7 @@
 // metric does not separate the outcomes of that series: overlap is set, and
 // the value is still given (reported, never hidden).
 #include <cstddef>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -69,6 +70,12 @@ enum class CheckState {
 };
 const char* to_string(CheckState s);
 
+// Which way a changed check moved the limit: both values fail at the finer
+// preset (its limit lies on the safe side of the pair), both are safe (on
+// the failing side), or the pair inverted (the safe value fails, the
+// failing one holds: not one crossing at the finer preset).
+enum class CheckShift { None, BothFail, BothSafe, Inverted };
+
 struct ResolutionCheck {
   CheckState state = CheckState::NotApplicable;
   std::string resolution;                  // the finer preset
@@ -79,11 +86,18 @@ struct ResolutionCheck {
   Separation e_coarse, e_fine, i_coarse, i_fine;
   // (finer − coarse) / coarse, where both pairs give a value.
   std::optional<double> e_change, i_change;
+  CheckShift shift = CheckShift::None;     // set when the check changed
   std::string message;                     // a failed check run's message
 };
 // `runs` are the series' own runs, `checks` its check runs (any preset; only
 // those at the finer preset count).
 ResolutionCheck derive_check(const SeriesRecord& s, const std::vector<RunRecord>& runs,
                              const std::vector<RunRecord>& checks);
+
+// Where a changed check puts the limit at the finer preset, in words ("both
+// fail at default: its limit there lies below 6.0625 km/s"), with the series'
+// values written by `value`; "" unless the check changed.
+std::string shift_text(const SeriesRecord& s, const ResolutionCheck& c,
+                       const std::function<std::string(double)>& value);
 
 }  // namespace whipple::db

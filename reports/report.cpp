@@ -871,6 +871,13 @@ std::string check_cell(const db::ResolutionCheck& c) {
   return "";
 }
 
+// The table's cell: the check, and where a changed one puts the limit.
+std::string check_cell_with_shift(const db::SeriesRecord& rec, const db::ResolutionCheck& c) {
+  const Axis a = axis_of(rec);
+  const std::string shift = db::shift_text(rec, c, [&](double x) { return plain_number(x * a.scale) + " " + a.unit; });
+  return check_cell(c) + (shift.empty() ? "" : "; " + shift);
+}
+
 std::string threshold_cell(const db::SeriesRecord& r) {
   const Axis a = axis_of(r);
   if (!r.threshold) return "—";
@@ -883,7 +890,7 @@ TextTable series_table(const std::vector<SeriesSummary>& ss) {
               {}};
   for (const auto& s : ss)
     t.rows.push_back({label_of(s.rec), series_title(s.rec), s.rec.variable, s.rec.state, threshold_cell(s.rec),
-                      metric_cell(s, kEMaxB), metric_cell(s, kIMaxB), separates_cell(s), check_cell(s.check),
+                      metric_cell(s, kEMaxB), metric_cell(s, kIMaxB), separates_cell(s), check_cell_with_shift(s.rec, s.check),
                       std::to_string(s.runs.size()), s.rec.key});
   return t;
 }

@@ -18,6 +18,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// "; both fail at default: its limit there lies below 6.0625 km/s", or "".
+std::string shift_note(const db::SeriesRecord& rec, const db::ResolutionCheck& c) {
+  const StudyVariable v = variable_of(rec);
+  const std::string t = db::shift_text(rec, c, [&](double x) { return format_value(v, x); });
+  return t.empty() ? "" : "; " + t;
+}
+
 // One item per series: its check runs at the next finer preset.
 class CheckPlan final : public DrivePlan {
  public:
@@ -78,7 +85,8 @@ class CheckPlan final : public DrivePlan {
  private:
   std::string event(std::size_t i) const {
     const db::ResolutionCheck& c = checks_[i];
-    return items[i].rec.key + ": resolution check " + check_text(c) + (c.message.empty() ? "" : ": " + c.message);
+    return items[i].rec.key + ": resolution check " + check_text(c) + (c.message.empty() ? "" : ": " + c.message) +
+           shift_note(items[i].rec, c);
   }
 
   const StudyRunOptions& opt_;
@@ -122,7 +130,7 @@ void select(db::Store& store, const db::StudyRecord& study, const std::vector<st
 void print_summary(const CheckPlan& plan, std::ostream& out) {
   for (std::size_t i = 0; i < plan.items.size(); ++i)
     out << "  series " << plan.items[i].rec.id << " " << plan.items[i].rec.key << ": "
-        << check_text(plan.check(i)) << "\n";
+        << check_text(plan.check(i)) << shift_note(plan.items[i].rec, plan.check(i)) << "\n";
 }
 
 }  // namespace
@@ -235,7 +243,7 @@ int converge_dry_run(const StudyRunOptions& opt, const std::vector<std::int64_t>
       per_run[c.resolution] = {each, n == counts.end() ? 0 : n->second};
       out << "  series " << it.rec.id << " " << it.rec.key << ": at " << c.resolution << ", "
           << format_value(v, *c.safe_value) << " (safe) and " << format_value(v, *c.fail_value) << " (fails): ";
-      if (it.terminal) out << check_text(c) << "\n";
+      if (it.terminal) out << check_text(c) << shift_note(it.rec, c) << "\n";
       else out << open << " to run" << (2 - open > 0 ? ", " + std::to_string(2 - open) + " done" : "") << "\n";
       ++checked_series;
       to_run += open;

@@ -588,6 +588,8 @@ StatusRow status_row(const db::SeriesRecord& s, const std::vector<db::RunRecord>
   if (p.i_max_b.overlap) notes.push_back("OVERLAP: I_max does not separate P from NP here");
   if (!p.message.empty()) notes.push_back(p.message);
   if (!check.message.empty()) notes.push_back("check: " + check.message);
+  const std::string shift = db::shift_text(s, check, [&](double x) { return format_value(v, x); });
+  if (!shift.empty()) notes.push_back("check: " + shift);
   for (const auto& n : notes) row.note += (row.note.empty() ? "" : "; ") + n;
   return row;
 }

@@ -155,6 +155,9 @@ TEST(Converge, RerunsExactlyTheBracketingPairAtTheNextPresetAndLeavesTheSearchAl
   const auto status = run_whipple(s.dir, {"status", "--db", s.db()});
   EXPECT_NE(status.out.find("held at default (E_max,b +5.0%, I_max,b +5.0%)"), std::string::npos) << status.out;
   EXPECT_NE(status.out.find("CHANGED at fine"), std::string::npos) << status.out;
+  // Both of t's walls fail at fine: a wall thicker than 16 mm is needed there.
+  EXPECT_NE(status.out.find("check: both fail at fine: its limit there lies above 16 mm"), std::string::npos)
+      << status.out;
   EXPECT_NE(status.out.find("at fine: cannot be checked"), std::string::npos) << status.out;
   EXPECT_NE(status.out.find("check runs by state: completed 4"), std::string::npos) << status.out;
   // query checks: one row per check run.
@@ -176,7 +179,10 @@ TEST(Converge, ReportListsEachCheckAndTheSeriesWithoutOne) {
   EXPECT_NE(md.find("| S0 | coarse → default | 3.5 km/s: NP → NP | 4 km/s: P → P | held |"), std::string::npos) << md;
   // S1 (t): the safe verdict at 16 mm changed; no finer Ê_max,b (no safe run left).
   EXPECT_NE(md.find("| S1 | default → fine | 16 mm: NP → P | 8 mm: P → P | changed |"), std::string::npos) << md;
-  EXPECT_NE(md.find("verdicts CHANGED at fine: Ê_max,b —, Î_max,b —"), std::string::npos) << md;
+  EXPECT_NE(md.find("verdicts CHANGED at fine: Ê_max,b —, Î_max,b —; both fail at fine: its limit there lies above "
+                    "16 mm"),
+            std::string::npos)
+      << md;
   EXPECT_NE(md.find("Not checked for resolution: S2."), std::string::npos) << md;
   EXPECT_NE(md.find("not checked for resolution (already at fine)"), std::string::npos) << md;
   // series.csv: S0's finer Ê_max,b is 1.05 × the coarse pair's midpoint.

@@ -123,3 +123,36 @@ TEST(Limits, ChangedCheckHasNoFinerMetricWhenASideIsLost) {
   EXPECT_FALSE(d.i_change.has_value());
   EXPECT_EQ(separating_text(d.e_fine, d.i_fine, "E", "I"), "E only (no I)");
 }
+
+TEST(Limits, ChangedCheckSaysWhichWayTheLimitMoved) {
+  auto kms = [](double v) { return std::to_string(static_cast<int>(v)) + " m/s"; };
+  // Velocity (failure above): both fail at default, so the limit there is below 3500.
+  ResolutionCheck c = derive_check(
+      series(), kOwn, {run(3500, "P", 0.74e6, 470.0, "default"), run(4000, "P", 0.82e6, 530.0, "default")});
+  EXPECT_EQ(c.shift, CheckShift::BothFail);
+  EXPECT_EQ(shift_text(series(), c, kms), "both fail at default: its limit there lies below 3500 m/s");
+  // Both hold: above 4000.
+  c = derive_check(series(), kOwn,
+                   {run(3500, "NP", 0.74e6, 470.0, "default"), run(4000, "SP", 0.82e6, 530.0, "default")});
+  EXPECT_EQ(c.shift, CheckShift::BothSafe);
+  EXPECT_EQ(shift_text(series(), c, kms), "both hold at default: its limit there lies above 4000 m/s");
+  // The pair inverted: no single crossing between them.
+  c = derive_check(series(), kOwn,
+                   {run(3500, "P", 0.74e6, 470.0, "default"), run(4000, "NP", 0.82e6, 530.0, "default")});
+  EXPECT_EQ(c.shift, CheckShift::Inverted);
+  EXPECT_EQ(shift_text(series(), c, kms),
+            "the pair inverted at default (3500 m/s fails, 4000 m/s holds): not one crossing there");
+  // A wall-thickness series fails below: both failing means a thicker wall.
+  SeriesRecord t = series();
+  t.failure_side = "below";
+  t.bracket_safe = 16;
+  t.bracket_fail = 8;
+  const std::vector<RunRecord> own = {run(8, "P", 0.7e6, 460.0), run(16, "NP", 0.7e6, 460.0)};
+  c = derive_check(t, own, {run(16, "P", 0.7e6, 460.0, "default"), run(8, "P", 0.7e6, 460.0, "default")});
+  EXPECT_EQ(shift_text(t, c, kms), "both fail at default: its limit there lies above 16 m/s");
+  // A held check says nothing.
+  c = derive_check(series(), kOwn,
+                   {run(3500, "NP", 0.74e6, 470.0, "default"), run(4000, "P", 0.82e6, 530.0, "default")});
+  EXPECT_EQ(c.shift, CheckShift::None);
+  EXPECT_EQ(shift_text(series(), c, kms), "");
+}
