@@ -222,7 +222,8 @@ int converge_dry_run(const StudyRunOptions& opt, const std::vector<std::int64_t>
   calibrate_from_store(shot, store);
   int to_run = 0, done = 0, checked_series = 0;
   double seconds = 0;
-  std::map<std::string, std::pair<double, int>> per_run;  // preset → (seconds, stored runs behind it), as priced
+  std::map<std::string, double> per_run;   // preset → seconds per run, as priced
+  std::map<std::string, int> measured;     // preset → the stored runs behind that price
   for (const auto& st : studies) {
     CheckPlan plan(opt, stored_run_limits(st.spec_text, st.spec_path));
     select(store, st, series_ids, plan, out);
@@ -240,7 +241,8 @@ int converge_dry_run(const StudyRunOptions& opt, const std::vector<std::int64_t>
       const auto price = table.find(c.resolution);
       const double each = price == table.end() ? 0.0 : price->second;
       const auto n = counts.find(c.resolution);
-      per_run[c.resolution] = {each, n == counts.end() ? 0 : n->second};
+      per_run[c.resolution] = each;
+      measured[c.resolution] = n == counts.end() ? 0 : n->second;
       out << "  series " << it.rec.id << " " << it.rec.key << ": at " << c.resolution << ", "
           << format_value(v, *c.safe_value) << " (safe) and " << format_value(v, *c.fail_value) << " (fails): ";
       if (it.terminal) out << check_text(c) << shift_note(it.rec, c) << "\n";
@@ -253,13 +255,8 @@ int converge_dry_run(const StudyRunOptions& opt, const std::vector<std::int64_t>
   }
   const StudyRunOptions split = with_default_split(opt, std::max(1, to_run), usable_cores(), nullptr);
   out << "  check runs: " << to_run << " to run, " << done << " done, in " << checked_series << " series\n";
-  out << "  cost per run (one core):";
-  for (const auto& [res, priced] : per_run)
-    out << "  " << res << " " << format_duration(priced.first)
-        << (priced.second > 0 ? " (mean of " + std::to_string(priced.second) +
-                                    (priced.second == 1 ? " stored run)" : " stored runs)")
-                              : " (default estimate)");
-  out << "\n  estimated cost: " << format_duration(seconds) << " of CPU; wall time with --jobs " << split.jobs
+  print_cost_per_run(out, "", per_run, measured);
+  out << "  estimated cost: " << format_duration(seconds) << " of CPU; wall time with --jobs " << split.jobs
       << " --threads-per-job " << split.threads_per_job << ": about "
       << format_duration(seconds / std::max(1, split.threads_per_job) / std::max(1, split.jobs)) << "\n";
   out << "  nothing was run or written (dry run)\n";

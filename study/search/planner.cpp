@@ -462,6 +462,19 @@ void count_computed_runs(std::vector<SeriesPlan>& plan, const StudySpec& study, 
   }
 }
 
+void print_cost_per_run(std::ostream& out, const char* what, const std::map<std::string, double>& seconds,
+                        const std::map<std::string, int>& measured) {
+  out << "  cost per run" << what << " (one core):";
+  for (const auto& [res, sec] : seconds) {
+    const auto m = measured.find(res);
+    out << "  " << res << " " << format_duration(sec)
+        << (m != measured.end() && m->second > 0
+                ? " (mean of " + std::to_string(m->second) + (m->second == 1 ? " stored run)" : " stored runs)")
+                : " (default estimate)");
+  }
+  out << "\n";
+}
+
 void print_plan(std::ostream& out, const StudySpec& study, const std::vector<SeriesPlan>& plan,
                 const CostModel& model, int jobs, int threads_per_job) {
   out << "study " << study.name << " (" << study.file << ")\n"
@@ -497,21 +510,9 @@ void print_plan(std::ostream& out, const StudySpec& study, const std::vector<Ser
   if (study.search_method == "guided")
     out << "  (expected: bisection's runs; the guided search takes as many for the first series on a wall\n"
            "   and fewer for those after it where the wall's limit load holds: docs/studies.md \"Fewer runs per limit\")\n";
-  auto costs = [&](const char* what, const std::map<std::string, double>& seconds,
-                   const std::map<std::string, int>& measured) {
-    out << "  cost per run" << what << " (one core):";
-    for (const auto& [res, sec] : seconds) {
-      const auto m = measured.find(res);
-      out << "  " << res << " " << format_duration(sec)
-          << (m != measured.end() ? " (mean of " + std::to_string(m->second) +
-                                        (m->second == 1 ? " stored run)" : " stored runs)")
-                                  : " (default estimate)");
-    }
-    out << "\n";
-  };
-  costs("", model.seconds_per_run, model.measured_runs);
+  print_cost_per_run(out, "", model.seconds_per_run, model.measured_runs);
   if (std::any_of(plan.begin(), plan.end(), [](const SeriesPlan& p) { return p.debris_only; }))
-    costs(", debris only", model.debris_seconds_per_run, model.debris_measured_runs);
+    print_cost_per_run(out, ", debris only", model.debris_seconds_per_run, model.debris_measured_runs);
   // A run on M threads is taken as M times faster (an upper bound on speed).
   const double speed = std::max(1, threads_per_job);
   out << "  estimated cost: " << format_duration(cost_expected) << " of CPU expected, at most "

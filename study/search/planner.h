@@ -125,6 +125,10 @@ std::vector<SeriesPlan> plan_study(const StudySpec& study, const CostModel& mode
 // A guided search that starts inside its bracket is counted at its ends.
 void count_computed_runs(std::vector<SeriesPlan>& plan, const StudySpec& study, db::Store& store,
                          const std::string& reuse, const std::string& code_version);
+// "  cost per run<what> (one core):  coarse 5 min 00 s (mean of 98 stored runs) ...":
+// each preset's price, and whether stored runs or the default gave it.
+void print_cost_per_run(std::ostream& out, const char* what, const std::map<std::string, double>& seconds,
+                        const std::map<std::string, int>& measured);
 void print_plan(std::ostream& out, const StudySpec& study, const std::vector<SeriesPlan>& plan,
                 const CostModel& model, int jobs, int threads_per_job);
 
