@@ -33,6 +33,92 @@ inline double artificial_viscosity(const PackedParticle& pi, const PackedParticl
   return (-visc.a * mu * cbar + visc.b * mu * mu) / rhobar;
 }
 
+// The terms of one pair inside the kernel support, seen from i (the real
+// pair loop and the axisymmetric image pass share them).
+struct PairTerms {
+  double F;          // ∇_i W_ij = F (x_i − x_j) = −∇_j W_ij
+  double gx, gy;     // ∇_i W_ij
+  double dvx, dvy;   // u_i − u_j
+  double vdotx;      // (u_i − u_j)·(x_i − x_j), the same seen from j
+  double bx, by;     // (σ_i/ρ_i² + σ_j/ρ_j² − Π δ) · ∇_i W, eq. (2): i gets m_j ×, j gets −m_i ×
+  double fn;         // f⁴ of the artificial stress (0 without it)
+  bool gradient;     // a continuum pair: it enters the velocity gradient
+};
+
+// The terms of the pair (i, j) at separation (dx, dy), r2 = dx² + dy², inside
+// the support of h_ij. pj is j as i sees it; Mirror: it is the mirror image
+// across the axis of the particle at kj, whose switch state and artificial
+// stress are read here and mirrored too (x, u_x and the xy parts change
+// sign). Axi: the viscosity is over the pair's mean area density η̄ = ρ̄ r̄.
+// Returns false for a contact pair that recedes, which has no terms.
+// (Inlined by force: called per pair, a call would cost 25 %.)
+template <bool Fix, bool Axi, bool Mirror, class NearestX>
+[[gnu::always_inline]] inline bool pair_terms(const PackedParticle& pi, const PackedParticle& pj, std::uint32_t kj,
+                                              double dx, double dy, double r2, double hij, bool continuum,
+                                              const PairForces::SwitchState& si, const PairForces::SwitchState* sw,
+                                              const ArtificialStress& ri, const ArtificialStress* stress_fix,
+                                              const ViscositySettings& visc, double as_w0, NearestX nearest_x,
+                                              PairTerms& t) {
+  const double r = std::sqrt(r2);
+  t.F = kernel::gradient_factor(r, hij);
+  t.gx = t.F * dx; t.gy = t.F * dy;
+  t.dvx = pi.vx - pj.vx; t.dvy = pi.vy - pj.vy;
+  t.vdotx = t.dvx * dx + t.dvy * dy;
+
+  double pi_visc = artificial_viscosity(pi, pj, hij, r2, t.vdotx, visc);
+  if constexpr (Axi)
+    if (pi_visc != 0.0) pi_visc /= std::max(0.5 * (std::abs(pi.x) + std::abs(pj.x)), kAxisRadiusFloor * hij);
+
+  t.fn = 0.0;
+  if (continuum && !((pi.flags | pj.flags) & kPackedBroken)) {
+    double axx = pi.sxx + pj.sxx - pi_visc;
+    double ayy = pi.syy + pj.syy - pi_visc;
+    double axy = pi.sxy + pj.sxy;
+    if constexpr (Fix) {  // the artificial stress, f⁴ (R_i + R_j)
+      ArtificialStress rj = stress_fix[kj];
+      if constexpr (Mirror) rj.xy = -rj.xy;
+      const double f = kernel::W(r, hij) * hij * hij * as_w0;
+      const double f2 = f * f;
+      t.fn = f2 * f2;
+      axx += (ri.xx + rj.xx) * t.fn;
+      ayy += (ri.yy + rj.yy) * t.fn;
+      axy += (ri.xy + rj.xy) * t.fn;
+    }
+    t.bx = axx * t.gx + axy * t.gy;
+    t.by = axy * t.gx + ayy * t.gy;
+    t.gradient = true;
+    return true;
+  }
+  // Contact (Figure 2), or material that has failed: positive pressure
+  // only. Separate bodies interact only while approaching; failed material
+  // of one body pushes whenever it is compressed.
+  if (!continuum) {
+    const PairForces::SwitchState& sj = sw[kj];
+    const double sdx = Mirror ? si.x + sj.x : nearest_x(si.x - sj.x);  // x_i − (−x_j) for the image
+    const double sdvx = Mirror ? si.vx + sj.vx : si.vx - sj.vx;
+    if (sdvx * sdx + (si.vy - sj.vy) * (si.y - sj.y) >= 0.0) return false;
+  }
+  const double a = -(pi.pc + pj.pc) - pi_visc;
+  t.bx = a * t.gx;
+  t.by = a * t.gy;
+  t.gradient = false;
+  return true;
+}
+
+// Adds the pair's terms for i, with j's mass and volume, to i's sums.
+template <bool Axi, class Sums>
+[[gnu::always_inline]] inline void add_i_terms(Sums& s, const PackedParticle& pj, const PairTerms& t, double dx) {
+  const double tx = pj.mass * t.bx, ty = pj.mass * t.by;
+  s.ax += tx; s.ay += ty;
+  s.drho += pj.volume * t.vdotx * t.F;            // eq. (1)
+  s.de -= 0.5 * (t.dvx * tx + t.dvy * ty);        // eq. (3)
+  if constexpr (Axi) s.nxx -= pj.volume * dx * t.gx;
+  if (t.gradient) {  // L^{αβ} = Σ V_j (u_j − u_i)^α ∂_β W, eqs. (9)-(10)
+    s.lxx -= pj.volume * t.dvx * t.gx; s.lxy -= pj.volume * t.dvx * t.gy;
+    s.lyx -= pj.volume * t.dvy * t.gx; s.lyy -= pj.volume * t.dvy * t.gy;
+  }
+}
+
 // A fresh entry of thread t's spill list for the block that holds
 // cell-order index kj (beyond t's own block); out of line, the rare path.
 template <class Sums>
@@ -75,52 +161,13 @@ std::uint64_t axisymmetric_particle_terms(const ParticleSet& ps, const NeighborG
       const double hij = 0.5 * (pi.h + pj.h);
       if (r2 >= 4.0 * hij * hij || r2 <= 1e-24 * hij * hij) continue;  // outside support, or on the axis
       ++image_pairs;
-      const double r = std::sqrt(r2);
-      const double F = kernel::gradient_factor(r, hij);  // ∇_i W_ij = F (x_i − x_j)
-      const double gx = F * dx, gy = F * dy;
-      const double dvx = pi.vx - pj.vx, dvy = pi.vy - pj.vy;
-      const double vdotx = dvx * dx + dvy * dy;
-      // Artificial viscosity, with the mean area density η̄ = ρ̄ r̄ in place of ρ̄.
-      double pi_visc = artificial_viscosity(pi, pj, hij, r2, vdotx, visc);
-      if (pi_visc != 0.0) pi_visc /= std::max(0.5 * (std::abs(pi.x) + std::abs(pj.x)), kAxisRadiusFloor * hij);
-
-      const bool continuum = bonded_row[pj.group] != 0;
-      double tx, ty;  // m_j (σ_i/ρ_i² + σ_j/ρ_j² − Π δ) · ∇_i W, eq. (2)
-      if (continuum && !((pi.flags | pj.flags) & kPackedBroken)) {
-        double axx = pi.sxx + pj.sxx - pi_visc;
-        double ayy = pi.syy + pj.syy - pi_visc;
-        double axy = pi.sxy + pj.sxy;
-        double fn = 0.0;  // f⁴ of the artificial stress
-        if constexpr (Fix) {
-          ArtificialStress rj = stress_fix[kj];
-          rj.xy = -rj.xy;
-          const double f = kernel::W(r, hij) * hij * hij * as_w0;
-          const double f2 = f * f;
-          fn = f2 * f2;
-          axx += (ri.xx + rj.xx) * fn;
-          ayy += (ri.yy + rj.yy) * fn;
-          axy += (ri.xy + rj.xy) * fn;
-        }
-        tx = pj.mass * (axx * gx + axy * gy);
-        ty = pj.mass * (axy * gx + ayy * gy);
-        own_mirror_x += pj.mass * ((pi.sxx + ri.xx * fn) * gx + (pi.sxy + ri.xy * fn) * gy);
-        s.lxx -= pj.volume * dvx * gx; s.lxy -= pj.volume * dvx * gy;
-        s.lyx -= pj.volume * dvy * gx; s.lyy -= pj.volume * dvy * gy;
-      } else {
-        if (!continuum) {  // contact: only while approaching
-          const PairForces::SwitchState& sj = sw[kj];
-          const double sdx = si.x + sj.x;  // x_i − (−x_j)
-          if ((si.vx + sj.vx) * sdx + (si.vy - sj.vy) * (si.y - sj.y) >= 0.0) continue;
-        }
-        const double a = -(pi.pc + pj.pc) - pi_visc;
-        tx = pj.mass * a * gx;
-        ty = pj.mass * a * gy;
-        own_mirror_x -= pj.mass * pi.pc * gx;
-      }
-      s.ax += tx; s.ay += ty;
-      s.nxx -= pj.volume * dx * gx;
-      s.drho += pj.volume * vdotx * F;              // eq. (1)
-      s.de -= 0.5 * (dvx * tx + dvy * ty);          // eq. (3)
+      PairTerms t;
+      if (!pair_terms<Fix, true, true>(pi, pj, kj, dx, dy, r2, hij, bonded_row[pj.group] != 0, si, sw.data(), ri,
+                                       stress_fix, visc, as_w0, [](double d) { return d; }, t))
+        continue;
+      add_i_terms<true>(s, pj, t, dx);
+      if (t.gradient) own_mirror_x += pj.mass * ((pi.sxx + ri.xx * t.fn) * t.gx + (pi.sxy + ri.xy * t.fn) * t.gy);
+      else own_mirror_x -= pj.mass * pi.pc * t.gx;
     }
   });
 
@@ -228,6 +275,7 @@ std::uint64_t pair_loop(const ParticleSet& ps, const NeighborGrid& grid, const s
     std::fill(acc.begin() + lo, acc.begin() + hi, Sums{});
     for (int u = 0; u < team; ++u) spills[static_cast<std::size_t>(t) * team + u].clear();
     const PackedParticle* const pk = packed.data();
+    const PairForces::SwitchState* const swp = sw.data();
     // The block's pairs; with one thread nothing spills, and the loop is
     // compiled without the out-of-line call (which costs a single-thread
     // evaluation 3.5 %: the registers it would clobber).
@@ -260,74 +308,25 @@ std::uint64_t pair_loop(const ParticleSet& ps, const NeighborGrid& grid, const s
           const double hij = 0.5 * (pi.h + pj.h);
           if (r2 >= 4.0 * hij * hij || r2 <= 1e-24 * hij * hij) return;  // outside support, or coincident
           local_pairs += 1 + static_cast<unsigned>(j_side);  // as the gather counts: per awake side
-          const double r = std::sqrt(r2);
-          const double F = kernel::gradient_factor(r, hij);  // ∇_i W_ij = F (x_i − x_j) = −∇_j W_ij
-          const double gx = F * dx, gy = F * dy;
-          const double dvx = pi.vx - pj.vx, dvy = pi.vy - pj.vy;
-          const double vdotx = dvx * dx + dvy * dy;  // the same for j: (u_j − u_i)·(x_j − x_i)
-
-          double pi_visc = artificial_viscosity(pi, pj, hij, r2, vdotx, visc);
-          if constexpr (Axi)  // over the mean area density η̄ = ρ̄ r̄
-            if (pi_visc != 0.0) pi_visc /= std::max(0.5 * (std::abs(pi.x) + std::abs(pj.x)), kAxisRadiusFloor * hij);
-
-          const bool continuum = bonded_row[pj.group] != 0;
-          // (σ_i/ρ_i² + σ_j/ρ_j² − Π δ) · ∇_i W, eq. (2): i gets m_j ×, j gets −m_i ×
-          double bx, by;
-          bool gradient = false;
-          if (continuum && !((pi.flags | pj.flags) & kPackedBroken)) {
-            double axx = pi.sxx + pj.sxx - pi_visc;
-            double ayy = pi.syy + pj.syy - pi_visc;
-            double axy = pi.sxy + pj.sxy;
-            if constexpr (Fix) {  // the artificial stress, f⁴ (R_i + R_j)
-              const ArtificialStress& rj = stress_fix[kj];
-              const double f = kernel::W(r, hij) * hij * hij * as_w0;
-              const double f2 = f * f;
-              const double fn = f2 * f2;
-              axx += (ri.xx + rj.xx) * fn;
-              ayy += (ri.yy + rj.yy) * fn;
-              axy += (ri.xy + rj.xy) * fn;
-            }
-            bx = axx * gx + axy * gy;
-            by = axy * gx + ayy * gy;
-            gradient = true;
-          } else {
-            // Contact (Figure 2), or material that has failed: positive
-            // pressure only. Separate bodies interact only while approaching;
-            // failed material of one body pushes whenever it is compressed.
-            if (!continuum) {
-              const PairForces::SwitchState& sj = sw[kj];
-              const double sdx = nearest_x(si.x - sj.x);
-              if ((si.vx - sj.vx) * sdx + (si.vy - sj.vy) * (si.y - sj.y) >= 0.0) return;
-            }
-            const double a = -(pi.pc + pj.pc) - pi_visc;
-            bx = a * gx;
-            by = a * gy;
-          }
-          {
-            const double tx = pj.mass * bx, ty = pj.mass * by;
-            own.ax += tx; own.ay += ty;
-            own.drho += pj.volume * vdotx * F;        // eq. (1)
-            own.de -= 0.5 * (dvx * tx + dvy * ty);    // eq. (3)
-            if constexpr (Axi) own.nxx -= pj.volume * dx * gx;
-            if (gradient) {  // L^{αβ} = Σ V_j (u_j − u_i)^α ∂_β W, eqs. (9)-(10)
-              own.lxx -= pj.volume * dvx * gx; own.lxy -= pj.volume * dvx * gy;
-              own.lyx -= pj.volume * dvy * gx; own.lyy -= pj.volume * dvy * gy;
-            }
-          }
+          PairTerms pt;
+          if (!pair_terms<Fix, Axi, false>(pi, pj, kj, dx, dy, r2, hij, bonded_row[pj.group] != 0, si, swp, ri,
+                                           stress_fix, visc, as_w0, nearest_x, pt))
+            return;
+          add_i_terms<Axi>(own, pj, pt, dx);
           if (j_side) {
             Sums* slot = sums + kj;
             if constexpr (kSpill) {
               if (kj >= hi) slot = &spill_slot(spills, start, t, team, kj);
             }
             Sums& o = *slot;
-            const double tx = -pi.mass * bx, ty = -pi.mass * by;
+            const double tx = -pi.mass * pt.bx, ty = -pi.mass * pt.by;
             o.ax += tx; o.ay += ty;
-            o.drho += pi.volume * vdotx * F;
-            o.de += 0.5 * (dvx * tx + dvy * ty);      // u_j − u_i = −(u_i − u_j)
-            if constexpr (Axi) o.nxx -= pi.volume * dx * gx;  // (x_i − x_j)(∇_j W)_x = (x_j − x_i)(∇_i W)_x
-            if (gradient) {  // (u_i − u_j)^α (∇_j W)^β = (u_i − u_j)^α (−∇_i W)^β
-              o.lxx -= pi.volume * dvx * gx; o.lxy -= pi.volume * dvx * gy;
-              o.lyx -= pi.volume * dvy * gx; o.lyy -= pi.volume * dvy * gy;
+            o.drho += pi.volume * pt.vdotx * pt.F;
+            o.de += 0.5 * (pt.dvx * tx + pt.dvy * ty);      // u_j − u_i = −(u_i − u_j)
+            if constexpr (Axi) o.nxx -= pi.volume * dx * pt.gx;  // (x_i − x_j)(∇_j W)_x = (x_j − x_i)(∇_i W)_x
+            if (pt.gradient) {  // (u_i − u_j)^α (∇_j W)^β = (u_i − u_j)^α (−∇_i W)^β
+              o.lxx -= pi.volume * pt.dvx * pt.gx; o.lxy -= pi.volume * pt.dvx * pt.gy;
+              o.lyx -= pi.volume * pt.dvy * pt.gx; o.lyy -= pi.volume * pt.dvy * pt.gy;
             }
           }
         };
