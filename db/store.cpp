@@ -169,6 +169,15 @@ const char* kRunColumnsBeforeV3 = ", NULL, NULL, '', ''";
 const char* kRunColumnsV5 = ", fingerprint, reused_from";
 const char* kRunColumnsBeforeV5 = ", '', NULL";
 
+RunRecord read_run(const Stmt& q);
+
+// Every row of a query over run_columns(), in its order.
+std::vector<RunRecord> read_runs(Stmt& q) {
+  std::vector<RunRecord> out;
+  while (q.step()) out.push_back(read_run(q));
+  return out;
+}
+
 RunRecord read_run(const Stmt& q) {
   RunRecord r;
   int c = 0;
@@ -517,27 +526,22 @@ std::vector<RunRecord> Store::runs_of_series(std::int64_t series_id, RunKind kin
   Stmt q(db_, "SELECT " + run_columns() + " FROM runs WHERE series_id = ?1 AND " + run_kind_filter(kind) +
                   " ORDER BY seq");
   q.bind(1, series_id);
-  std::vector<RunRecord> out;
-  while (q.step()) out.push_back(read_run(q));
-  return out;
+  return read_runs(q);
+}
+
+std::vector<RunRecord> Store::study_runs_where(std::int64_t study_id, RunKind kind, const std::string& condition) {
+  Stmt q(db_, "SELECT " + run_columns() + " FROM runs WHERE " + condition + run_kind_filter(kind) +
+                  " AND series_id IN (SELECT id FROM series WHERE study_id = ?1) ORDER BY series_id, seq");
+  q.bind(1, study_id);
+  return read_runs(q);
 }
 
 std::vector<RunRecord> Store::runs_of_study(std::int64_t study_id, RunKind kind) {
-  Stmt q(db_, "SELECT " + run_columns() + " FROM runs WHERE " + run_kind_filter(kind) +
-                  " AND series_id IN (SELECT id FROM series WHERE study_id = ?1) ORDER BY series_id, seq");
-  q.bind(1, study_id);
-  std::vector<RunRecord> out;
-  while (q.step()) out.push_back(read_run(q));
-  return out;
+  return study_runs_where(study_id, kind, "");
 }
 
 std::vector<RunRecord> Store::running_runs(std::int64_t study_id, RunKind kind) {
-  Stmt q(db_, "SELECT " + run_columns() + " FROM runs WHERE state = 'running' AND " + run_kind_filter(kind) +
-                  " AND series_id IN (SELECT id FROM series WHERE study_id = ?1) ORDER BY series_id, seq");
-  q.bind(1, study_id);
-  std::vector<RunRecord> out;
-  while (q.step()) out.push_back(read_run(q));
-  return out;
+  return study_runs_where(study_id, kind, "state = 'running' AND ");
 }
 
 void Store::set_handle(std::int64_t run_id, const std::string& handle) {
@@ -586,15 +590,13 @@ void Store::set_fingerprint(std::int64_t run_id, const std::string& fingerprint)
 
 std::vector<RunRecord> Store::completed_runs_with_fingerprint(const std::string& fingerprint,
                                                               const std::string& code_version) {
-  std::vector<RunRecord> out;
-  if (fingerprint.empty()) return out;
+  if (fingerprint.empty()) return {};
   // Runs computed first before runs that were themselves reused, oldest first.
   Stmt q(db_, "SELECT " + run_columns() +
                   " FROM runs WHERE fingerprint = ?1 AND state = 'completed' AND (?2 = '' OR code_version = ?2) "
                   "ORDER BY reused_from IS NOT NULL, id");
   q.bind(1, fingerprint).bind(2, code_version);
-  while (q.step()) out.push_back(read_run(q));
-  return out;
+  return read_runs(q);
 }
 
 std::int64_t Store::finish_as_reused(std::int64_t run_id, const RunRecord& source) {

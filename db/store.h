@@ -233,6 +233,9 @@ class Store {
   // read-only is not migrated, and its runs simply lack the newer columns.
   std::string series_columns() const;
   std::string run_columns() const;
+  // The study's runs of this kind whose row meets condition (SQL ending in
+  // "AND ", or empty), by series and sequence.
+  std::vector<RunRecord> study_runs_where(std::int64_t study_id, RunKind kind, const std::string& condition);
   std::string run_kind_filter(RunKind kind) const;
   sqlite3* db_ = nullptr;
   std::string path_;
