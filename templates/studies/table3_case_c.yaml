@@ -6,6 +6,8 @@
 # The paper searches 1.4-4.0 mm; at default this wall is perforated behind
 # both (1.4 mm at 140 us, 4.0 mm at 339 us) and SP behind 6.6 mm, so the
 # bracket is 4.0-6.6 mm (docs/paper.md, Figure 6), to 0.2 mm.
+# Converged at default (6 runs, 4 h 15 min of one core): 6.194 +- 0.081 mm,
+# E_max,b 0.0561 MJ/m^2; the P at 6.1125 mm came 0.2 us before its hard limit.
 study:
   name: table3-case-c
   description: Table 3 Case C, H_d searched from 4.0-6.6 mm on Type 1, 16 mm, calibrated laminate
