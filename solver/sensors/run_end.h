@@ -23,9 +23,10 @@
 // particle of the zone from the wall's rear row: a cut through the whole
 // thickness opens into a hole or not by the motion of what it cut free,
 // which the zone energy does not judge; settle_cracked_through lifts this).
-// It is "perforated" once the outcome monitor has
-// seen P for perforation_hold and the pending energy is below flux_fraction
-// too (the Ê profile of a perforated run is complete, so the threshold search
+// It is "perforated" once perforation_hold has passed
+// since the outcome monitor first saw P (which it keeps once seen: a hole
+// that a moving piece closes again stays P) and the pending energy is
+// below flux_fraction too (the Ê profile of a perforated run is complete, so the threshold search
 // compares like with like). Without a wall only the pending energy decides
 // ("flux_passed"). The simulation's end time is the hard limit.
 #include <memory>
@@ -48,7 +49,7 @@ struct RunEndSettings {
   double quiet_time = 30e-6;        // s the calm must last (docs/walls.md "End time")
   double flux_fraction = 0.01;      // pending debris energy below this × energy crossed
   bool stop_on_perforation = true;
-  double perforation_hold = 2e-6;   // s P must persist before the run stops
+  double perforation_hold = 2e-6;   // s from the first P before the run stops
   // true: a wall cracked through to its rear row may settle too (the rule
   // before docs/walls.md "End time", "Cracked through").
   bool settle_cracked_through = false;
