@@ -10,7 +10,10 @@
 #    B above A);
 #  - 2-B and 3-B at 3.28125 km/s, where Type 1 is P at default: NP means
 #    the hybrid holds more than Type 1 (the paper: hybrids above Type 1).
-# P leaves that ordering open (both limits below the velocity).
+# P leaves that ordering open (both limits below the velocity). Where the
+# first runs left it open (3-A P at 3.6, 2-B P at 3.28125 km/s), one run
+# lower asks again: 3-A at 3.28125 km/s (against 3-B there) and 2-B at
+# 3.25 km/s, where Type 1 is SP at default.
 # docs/paper.md "Figure 7" has what they give.
 study:
   name: figure7-default-order
@@ -37,7 +40,7 @@ study:
       shield_thickness: 1.4 mm
       sweep:
         variable: velocity
-        values: [3.6 km/s]
+        values: [3.6 km/s, 3.28125 km/s]
     - name: order-2b-type1
       wall_type: 2-B
       wall_thickness: 16 mm
@@ -46,7 +49,7 @@ study:
       shield_thickness: 1.4 mm
       sweep:
         variable: velocity
-        values: [3.28125 km/s]
+        values: [3.28125 km/s, 3.25 km/s]
     - name: order-3b-type1
       wall_type: 3-B
       wall_thickness: 16 mm
