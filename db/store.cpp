@@ -169,15 +169,6 @@ const char* kRunColumnsBeforeV3 = ", NULL, NULL, '', ''";
 const char* kRunColumnsV5 = ", fingerprint, reused_from";
 const char* kRunColumnsBeforeV5 = ", '', NULL";
 
-RunRecord read_run(const Stmt& q);
-
-// Every row of a query over run_columns(), in its order.
-std::vector<RunRecord> read_runs(Stmt& q) {
-  std::vector<RunRecord> out;
-  while (q.step()) out.push_back(read_run(q));
-  return out;
-}
-
 RunRecord read_run(const Stmt& q) {
   RunRecord r;
   int c = 0;
@@ -209,6 +200,13 @@ RunRecord read_run(const Stmt& q) {
   r.fingerprint = q.text(c++);
   r.reused_from = q.opt_i64(c++);
   return r;
+}
+
+// Every row of a query over run_columns(), in its order.
+std::vector<RunRecord> read_runs(Stmt& q) {
+  std::vector<RunRecord> out;
+  while (q.step()) out.push_back(read_run(q));
+  return out;
 }
 
 StudyRecord read_study(const Stmt& q) {
